@@ -49,7 +49,8 @@ TEST(CalibrationYaml, RoundTripIsExact) {
 
 TEST(CalibrationYaml, LoadedIntrinsicsWorkWithOpenCv) {
   const auto rig = hand_made_rig();
-  const auto& cam = parse_calibration_yaml(YAML::Load(calibration_yaml_text(rig)), "mem").camera("left");
+  const auto loaded = parse_calibration_yaml(YAML::Load(calibration_yaml_text(rig)), "mem");
+  const auto& cam = loaded.camera("left");
   // A point on the optical axis projects onto the principal point.
   std::vector<cv::Point2d> uv;
   cv::projectPoints(std::vector<cv::Point3d>{{0.0, 0.0, 1.0}}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
