@@ -4,7 +4,9 @@
 // a three-band disc moving over a textured background, played forwards then backwards so the
 // motion is continuous when it loops. Both trackers report frames/s and their mean centre error
 // against the rendered truth; the program ends by printing the rate ratio per target size.
-// OpenCV runs single-threaded (cv::setNumThreads(1)) so both use one core.
+// OpenCV runs single-threaded (cv::setNumThreads(1)) so both use one core. The K-means tracker
+// runs twice: with the paper's contour-only sampling and with the interior non-target centres the
+// Oike configs use (KMeansTrackerParams::interior_sectors = 16).
 //
 //   ./build/bench/kmeans_tracker_bench
 #include <benchmark/benchmark.h>
@@ -105,9 +107,17 @@ cv::Rect initial_box(const Sequence& s) {
           2 * r + 3, 2 * r + 3};
 }
 
-void BM_KMeansTracker(benchmark::State& state) {
+// The tracker as configs/oike2007/{pendulum,head}.yaml run it: the paper's 16 contour samples
+// plus up to 16 interior non-target centres (interior_sectors = 16).
+km::KMeansTrackerParams config_params() {
+  km::KMeansTrackerParams p;
+  p.interior_sectors = 16;
+  return p;
+}
+
+void run_tracker(benchmark::State& state, const km::KMeansTrackerParams& params) {
   const Sequence& s = sequence(static_cast<int>(state.range(0)));
-  const km::KMeansTracker tracker(km::KMeansTrackerParams{});
+  const km::KMeansTracker tracker(params);
   km::KMeansTrackerState ts = tracker.initialise_from_box(s.frames[0], initial_box(s), 3);
   long i = 0;
   double err_sum = 0.0;
@@ -132,7 +142,13 @@ void BM_KMeansTracker(benchmark::State& state) {
   state.counters["mean_R"] = r_sum / static_cast<double>(i);
   state.counters["ellipse_px"] = ts.ellipse_pixels;
   state.counters["allocs_per_frame"] = static_cast<double>(allocations) / static_cast<double>(i);
+  state.counters["non_target_centres"] = ts.m_non_target + ts.m_interior;
 }
+
+// The paper's contour-only sampling (KMeansTrackerParams defaults: 16 contour samples).
+void BM_KMeansTracker(benchmark::State& state) { run_tracker(state, km::KMeansTrackerParams{}); }
+// With the interior non-target centres of the Oike configs.
+void BM_KMeansTrackerInterior(benchmark::State& state) { run_tracker(state, config_params()); }
 
 void BM_CamShift(benchmark::State& state) {
   const Sequence& s = sequence(static_cast<int>(state.range(0)));
@@ -171,6 +187,7 @@ void BM_CamShift(benchmark::State& state) {
 }
 
 BENCHMARK(BM_KMeansTracker)->Arg(30)->Arg(60)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KMeansTrackerInterior)->Arg(30)->Arg(60)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CamShift)->Arg(30)->Arg(60)->Unit(benchmark::kMicrosecond);
 
 // Console output plus a record of each run's frames/s, for the closing ratio.
@@ -186,16 +203,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
-    for (const char* arg : {"30", "60"}) {
-      const auto k = rates_.find(std::string("BM_KMeansTracker/") + arg);
-      const auto c = rates_.find(std::string("BM_CamShift/") + arg);
-      if (k == rates_.end() || c == rates_.end()) {
-        continue;
+    for (const char* variant : {"BM_KMeansTracker/", "BM_KMeansTrackerInterior/"}) {
+      for (const char* arg : {"30", "60"}) {
+        const auto k = rates_.find(std::string(variant) + arg);
+        const auto c = rates_.find(std::string("BM_CamShift/") + arg);
+        if (k == rates_.end() || c == rates_.end()) {
+          continue;
+        }
+        std::printf(
+            "target radius %s px: K-means tracker%s %.0f frames/s, CamShift %.0f frames/s, "
+            "ratio %.2f\n",
+            arg, std::string(variant).find("Interior") != std::string::npos ? " (interior centres)" : "",
+            k->second, c->second, k->second / c->second);
       }
-      std::printf(
-          "target radius %s px: K-means tracker %.0f frames/s, CamShift %.0f frames/s, "
-          "ratio %.2f\n",
-          arg, k->second, c->second, k->second / c->second);
     }
   }
 

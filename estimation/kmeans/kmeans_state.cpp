@@ -32,6 +32,11 @@ void KMeansTrackerState::pack(Eigen::Ref<Eigen::VectorXd> out) const {
     out.segment<5>(k) = f;
     k += 5;
   }
+  out[k++] = m_interior;
+  for (const Feature& f : interior) {
+    out.segment<5>(k) = f;
+    k += 5;
+  }
 }
 
 Eigen::VectorXd KMeansTrackerState::pack() const {
@@ -66,6 +71,14 @@ KMeansTrackerState KMeansTrackerState::unpack(const Eigen::Ref<const Eigen::Vect
     k += 5;
   }
   for (Feature& f : s.non_target) {
+    f = v.segment<5>(k);
+    k += 5;
+  }
+  s.m_interior = static_cast<int>(std::lround(v[k++]));
+  if (s.m_interior < 0 || s.m_interior > kMaxInteriorCentres) {
+    throw std::invalid_argument("KMeansTrackerState::unpack: m_interior out of range");
+  }
+  for (Feature& f : s.interior) {
     f = v.segment<5>(k);
     k += 5;
   }

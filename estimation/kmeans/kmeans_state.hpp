@@ -12,8 +12,11 @@ namespace saccade::estimation::kmeans {
 
 /// Most target cluster centres n a state can hold (eq. 1).
 inline constexpr int kMaxTargetCentres = 8;
-/// Most non-target cluster centres m a state can hold (eq. 2).
-inline constexpr int kMaxNonTargetCentres = 32;
+/// Most non-target cluster centres m on the contour a state can hold (eq. 2).
+inline constexpr int kMaxNonTargetCentres = 64;
+/// Most interior non-target centres a state can hold (an extension beyond the paper, see
+/// KMeansTrackerParams::interior_sectors).
+inline constexpr int kMaxInteriorCentres = 16;
 
 /// A 5-D feature f = [Y U V x y]^T (Oike et al., Sec. 3.1.1): colour k = [Y U V] in 8-bit levels
 /// (OpenCV's COLOR_BGR2YUV coefficients, see yuv.hpp) and position p = [x y] in pixels, x to the
@@ -32,14 +35,21 @@ struct KMeansTrackerState {
   int m_non_target = 0;  ///< m, number of valid entries of non_target (0 before the first step)
   std::array<Feature, kMaxTargetCentres> target{};         ///< f_T(i), eq. (1)
   std::array<Feature, kMaxNonTargetCentres> non_target{};  ///< f_N(j) of the last frame, eq. (2)
+  /// Number of valid entries of interior (0 when KMeansTrackerParams::interior_sectors = 0).
+  int m_interior = 0;
+  /// Interior non-target centres for the next frame: the mean feature of the last frame's
+  /// non-target pixels in each angular sector of the search ellipse (not in the paper).
+  std::array<Feature, kMaxInteriorCentres> interior{};
   SearchEllipse ellipse;        ///< search area for the next frame (and c, the target centre)
   int target_pixels = 0;        ///< e of the last frame: target pixels inside the ellipse
   int ellipse_pixels = 0;       ///< C of the last frame: pixels inside the ellipse
   double reliability = 0.0;     ///< R of the last frame, eq. (10); 0 when no target pixel
 
   /// Length of the packed vector: [n, m, c(2), Sigma_xx, Sigma_xy, Sigma_yy, e, C, R,
-  /// 5 * kMaxTargetCentres target features, 5 * kMaxNonTargetCentres non-target features].
-  static constexpr int kPackedSize = 10 + 5 * kMaxTargetCentres + 5 * kMaxNonTargetCentres;
+  /// 5 * kMaxTargetCentres target features, 5 * kMaxNonTargetCentres non-target features,
+  /// m_interior, 5 * kMaxInteriorCentres interior features].
+  static constexpr int kPackedSize =
+      10 + 5 * kMaxTargetCentres + 5 * kMaxNonTargetCentres + 1 + 5 * kMaxInteriorCentres;
 
   /// Writes the state into out (no allocation). @throws std::invalid_argument if
   /// out.size() != kPackedSize.
@@ -47,12 +57,13 @@ struct KMeansTrackerState {
   /// Convenience: a freshly allocated packed vector.
   [[nodiscard]] Eigen::VectorXd pack() const;
   /// Inverse of pack(). @throws std::invalid_argument if v.size() != kPackedSize or the counts
-  /// n, m are out of range.
+  /// n, m, m_interior are out of range.
   [[nodiscard]] static KMeansTrackerState unpack(const Eigen::Ref<const Eigen::VectorXd>& v);
 };
 
-/// Moves the search ellipse's centre by shift (px), leaving its shape, the target cluster centres
-/// and the last frame's outputs unchanged: this is how the relaxed epipolar constraint
+/// Moves the search ellipse's centre by shift (px), leaving its shape, the target cluster centres,
+/// the interior non-target centres (they describe background pixels, which the shift does not
+/// move) and the last frame's outputs unchanged: this is how the relaxed epipolar constraint
 /// y = w * y_d (Oike et al., eq. 12) acts on the lower-reliability camera's tracker.
 [[nodiscard]] KMeansTrackerState shift_ellipse_centre(const KMeansTrackerState& state,
                                                       const Eigen::Vector2d& shift);

@@ -55,6 +55,19 @@ Feature read_feature(const cv::Mat& frame, const Eigen::Vector2d& p) {
   return f;
 }
 
+// Monotone, atan2-free angle of (dx, dy) in [0, 4): one unit per quadrant, counter-clockwise
+// from +x in (x right, y down) pixel axes. Equal steps of it give the interior sectors.
+inline double diamond_angle(double dx, double dy) {
+  const double s = std::abs(dx) + std::abs(dy);
+  if (!(s > 0.0)) {
+    return 0.0;
+  }
+  if (dy >= 0.0) {
+    return dx >= 0.0 ? dy / s : 1.0 - dx / s;
+  }
+  return dx < 0.0 ? 2.0 - dy / s : 3.0 + dx / s;
+}
+
 bool frame_ok(const cv::Mat& frame) {
   return !frame.empty() && frame.type() == CV_8UC3 && frame.dims == 2;
 }
@@ -66,6 +79,21 @@ KMeansTracker::KMeansTracker(const KMeansTrackerParams& params) : params_(params
   if (params.non_target_centres < 1 || params.non_target_centres > kMaxNonTargetCentres) {
     throw std::invalid_argument("KMeansTrackerParams.non_target_centres must be in 1.." +
                                 std::to_string(kMaxNonTargetCentres));
+  }
+  if (!(std::isfinite(params.contour_sample_spacing_px) && params.contour_sample_spacing_px >= 0.0)) {
+    throw std::invalid_argument("KMeansTrackerParams.contour_sample_spacing_px must be finite and >= 0");
+  }
+  if (params.max_non_target_centres < params.non_target_centres ||
+      params.max_non_target_centres > kMaxNonTargetCentres) {
+    throw std::invalid_argument("KMeansTrackerParams.max_non_target_centres must be in non_target_centres.." +
+                                std::to_string(kMaxNonTargetCentres));
+  }
+  if (params.interior_sectors < 0 || params.interior_sectors > kMaxInteriorCentres) {
+    throw std::invalid_argument("KMeansTrackerParams.interior_sectors must be in 0.." +
+                                std::to_string(kMaxInteriorCentres));
+  }
+  if (params.interior_min_pixels < 1) {
+    throw std::invalid_argument("KMeansTrackerParams.interior_min_pixels must be >= 1");
   }
   j_ = mahalanobis_radius_sq(params.mass_percent);  // throws naming mass_percent
   if (!params.colour_weights.allFinite() || (params.colour_weights.array() < 0.0).any() ||
@@ -85,6 +113,26 @@ KMeansTracker::KMeansTracker(const KMeansTrackerParams& params) : params_(params
   if (params.box_kmeans_iterations < 1) {
     throw std::invalid_argument("KMeansTrackerParams.box_kmeans_iterations must be >= 1");
   }
+}
+
+double KMeansTracker::contour_length(const SearchEllipse& ellipse) const noexcept {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(ellipse.covariance,
+                                                           Eigen::EigenvaluesOnly);
+  const double a = std::sqrt(j_ * std::max(eig.eigenvalues()[1], 0.0));
+  const double b = std::sqrt(j_ * std::max(eig.eigenvalues()[0], 0.0));
+  return std::numbers::pi * (3.0 * (a + b) - std::sqrt((3.0 * a + b) * (a + 3.0 * b)));
+}
+
+int KMeansTracker::contour_samples(const SearchEllipse& ellipse) const noexcept {
+  if (params_.contour_sample_spacing_px <= 0.0) {
+    return params_.non_target_centres;
+  }
+  const double wanted = std::ceil(contour_length(ellipse) / params_.contour_sample_spacing_px);
+  if (!std::isfinite(wanted)) {
+    return params_.max_non_target_centres;
+  }
+  return static_cast<int>(std::clamp(wanted, static_cast<double>(params_.non_target_centres),
+                                     static_cast<double>(params_.max_non_target_centres)));
 }
 
 KMeansTrackerState KMeansTracker::initialise(const cv::Mat& frame,
@@ -224,12 +272,16 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   KMeansStepResult result{state, TrackStatus::kOk};
   KMeansTrackerState& out = result.state;
   const int n = state.n_target;
-  const int m = params_.non_target_centres;
   if (!internal::frame_ok(frame) || n < 1 || n > kMaxTargetCentres ||
-      !internal::valid_covariance(state.ellipse.covariance) || !state.ellipse.centre.allFinite()) {
+      !internal::valid_covariance(state.ellipse.covariance) || !state.ellipse.centre.allFinite() ||
+      state.m_interior < 0 || state.m_interior > kMaxInteriorCentres) {
     result.status = TrackStatus::kBadFrame;
     return result;
   }
+  const int m = contour_samples(state.ellipse);
+  // Interior centres carried from the last frame (none when the extension is off).
+  const int m_int = params_.interior_sectors > 0 ? state.m_interior : 0;
+  const int m_all = m + m_int;
   const SearchEllipse& ellipse = state.ellipse;
   const double cx0 = ellipse.centre.x();
   const double cy0 = ellipse.centre.y();
@@ -241,7 +293,7 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
 
   // Non-target centres on the search contour, colours from this frame.
   out.m_non_target = m;
-  internal::ScaledCentres<kMaxNonTargetCentres> nc;
+  internal::ScaledCentres<kMaxNonTargetCentres + kMaxInteriorCentres> nc;
   const Eigen::Matrix2d l = (j_ * ellipse.covariance).llt().matrixL();
   for (int j = 0; j < m; ++j) {
     const double theta = 2.0 * std::numbers::pi * j / m;
@@ -253,6 +305,14 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
     nc.v[j] = sc.sv * static_cast<float>(f[2]);
     nc.px[j] = sc.sp * static_cast<float>(f[3] - cx0);
     nc.py[j] = sc.sp * static_cast<float>(f[4] - cy0);
+  }
+  for (int j = 0; j < m_int; ++j) {
+    const Feature& f = state.interior[static_cast<std::size_t>(j)];
+    nc.y[m + j] = sc.sy * static_cast<float>(f[0]);
+    nc.u[m + j] = sc.su * static_cast<float>(f[1]);
+    nc.v[m + j] = sc.sv * static_cast<float>(f[2]);
+    nc.px[m + j] = sc.sp * static_cast<float>(f[3] - cx0);
+    nc.py[m + j] = sc.sp * static_cast<float>(f[4] - cy0);
   }
   internal::ScaledCentres<kMaxTargetCentres> tc;
   for (int i = 0; i < n; ++i) {
@@ -272,6 +332,14 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   std::array<int, kMaxTargetCentres> cluster_count{};
   std::array<Eigen::Matrix<double, 5, 1>, kMaxTargetCentres> cluster_sum{};
   for (auto& c : cluster_sum) {
+    c.setZero();
+  }
+  // Interior extension: non-target pixel count and feature sums per sector.
+  const int k_sectors = params_.interior_sectors;
+  const double sector_per_unit = k_sectors / 4.0;  // diamond angle spans [0, 4)
+  std::array<int, kMaxInteriorCentres> sector_count{};
+  std::array<Eigen::Matrix<double, 5, 1>, kMaxInteriorCentres> sector_sum{};
+  for (auto& c : sector_sum) {
     c.setZero();
   }
 
@@ -333,8 +401,8 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
           d_t[q] = di[q] < d_t[q] ? di[q] : d_t[q];
         }
       }
-      // Oike et al., eq. (4): nearest non-target centre.
-      for (int j = 0; j < m; ++j) {
+      // Oike et al., eq. (4): nearest non-target centre (contour samples, then interior ones).
+      for (int j = 0; j < m_all; ++j) {
         const float cy = nc.y[j], cu = nc.u[j], cv = nc.v[j], cx = nc.px[j];
         const float row_term = (nc.py[j] - fy_pos) * (nc.py[j] - fy_pos);
         for (int q = 0; q < len; ++q) {
@@ -348,6 +416,18 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
       }
       for (int q = 0; q < len; ++q) {
         if (!(d_t[q] < d_n[q])) {
+          if (k_sectors > 0) {
+            const double dx = x0 + q - cx0;
+            const int k = std::min(
+                k_sectors - 1, static_cast<int>(internal::diamond_angle(dx, dy) * sector_per_unit));
+            ++sector_count[static_cast<std::size_t>(k)];
+            Eigen::Matrix<double, 5, 1>& ss = sector_sum[static_cast<std::size_t>(k)];
+            ss[0] += raw[0][q];
+            ss[1] += raw[1][q];
+            ss[2] += raw[2][q];
+            ss[3] += dx;
+            ss[4] += dy;
+          }
           continue;
         }
         // Target pixel: r(u) = d_N / (d_N + d_T), eq. (9).
@@ -382,6 +462,18 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
 
   out.target_pixels = e;
   out.ellipse_pixels = c_pixels;
+  if (k_sectors > 0) {
+    out.m_interior = 0;
+    for (int k = 0; k < k_sectors; ++k) {
+      const int cnt = sector_count[static_cast<std::size_t>(k)];
+      if (cnt >= params_.interior_min_pixels) {
+        Feature f = sector_sum[static_cast<std::size_t>(k)] / cnt;
+        f[3] += cx0;
+        f[4] += cy0;
+        out.interior[static_cast<std::size_t>(out.m_interior++)] = f;
+      }
+    }
+  }
   if (e < params_.min_target_pixels) {
     out.reliability = 0.0;
     result.status = TrackStatus::kLost;

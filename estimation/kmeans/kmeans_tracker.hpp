@@ -23,8 +23,23 @@ namespace saccade::estimation::kmeans {
 /// difference (levels) that one ellipse radius of displacement is worth: position only localises
 /// (a pixel is compared with the nearest contour samples), so it is deliberately weaker than
 /// colour, and measuring it in ellipse radii keeps the trade-off the same at every target size.
+///
+/// Non-target centres. The paper (Sec. 3.1) takes "the pixels on the variable ellipse contour" as
+/// the non-target samples. With contour_sample_spacing_px = 0 the step takes exactly
+/// non_target_centres of them at equal parameter angles; with a spacing s > 0 it takes one per s px
+/// of contour length, m = clamp(ceil(L / s), non_target_centres, max_non_target_centres), L the
+/// ellipse's perimeter (Ramanujan's approximation); s = 1 is the paper's "every contour pixel"
+/// bounded by the capacity. interior_sectors > 0 adds an extension beyond the paper for background
+/// that lies inside the search ellipse but off its contour: the next frame also uses, as
+/// non-target centres, the mean feature of this frame's non-target pixels in each of K angular
+/// sectors around the ellipse centre (sectors with fewer than interior_min_pixels such pixels
+/// give none). interior_sectors = 0 is the paper's contour-only sampling.
 struct KMeansTrackerParams {
   int non_target_centres = 16;        ///< m, contour samples per frame (1..kMaxNonTargetCentres)
+  double contour_sample_spacing_px = 0.0;  ///< s, px of contour per sample; 0: fixed m (>= 0)
+  int max_non_target_centres = kMaxNonTargetCentres;  ///< cap on m when s > 0 (m..kMax...)
+  int interior_sectors = 0;           ///< K, interior non-target sectors (0..kMaxInteriorCentres)
+  int interior_min_pixels = 10;       ///< non-target pixels a sector needs for a centre (>= 1)
   double mass_percent = 99.0;         ///< P of eq. (6), percent in (0, 100)
   Eigen::Vector3d colour_weights{1.0, 1.0, 1.0};  ///< w_Y, w_U, w_V (>= 0, not all 0)
   double position_scale = 16.0;       ///< s_p, 8-bit levels per ellipse radius (>= 0)
@@ -49,8 +64,9 @@ struct KMeansStepResult {
 /// K-means tracker (Oike et al., Sec. 3.1 and eq. 9-10). One step on frame I with input state
 /// (f_T, c, Sigma):
 ///  1. m non-target centres f_N(j): positions c + L [cos, sin](2 pi j / m), L L^T = J Sigma, on the
-///     contour of the search ellipse; colours read from I at the nearest pixel (clamped into the
-///     image).
+///     contour of the search ellipse (m fixed, or from the contour length, see
+///     KMeansTrackerParams); colours read from I at the nearest pixel (clamped into the image).
+///     The state's interior centres (if any) are further non-target centres.
 ///  2. For every pixel u with (u - c)^T Sigma^-1 (u - c) <= J (C pixels):
 ///     d_T = min_i ||f_T(i) - f_u||^2 (eq. 3), d_N = min_j ||f_N(j) - f_u||^2 (eq. 4);
 ///     u is a target pixel iff d_T < d_N; r(u) = d_N / (d_N + d_T) then, else 0 (eq. 9).
@@ -58,6 +74,9 @@ struct KMeansStepResult {
 ///     (eq. 7), eigenvalues raised to at least min_semi_axis_px^2 / J; R = (1/e) sum_u r(u) (eq. 10).
 ///  4. K-means step: each target centre becomes the mean feature of the target pixels nearest to
 ///     it (a centre that wins no pixel is kept).
+///  5. interior_sectors = K > 0 only: sector k of the ellipse (centre c, equal steps of the
+///     atan2-free "diamond angle" of (x - c_x, y - c_y)) with at least interior_min_pixels
+///     non-target pixels gives an interior centre, the mean feature of those pixels.
 /// The next frame searches the ellipse (c', Sigma', J) and resamples the non-target centres on its
 /// contour. Work is restricted to the ellipse's pixels; the step never allocates.
 class KMeansTracker {
@@ -68,6 +87,11 @@ class KMeansTracker {
   [[nodiscard]] const KMeansTrackerParams& params() const noexcept { return params_; }
   /// J = -2 ln(1 - P/100) for the configured P.
   [[nodiscard]] double radius_sq() const noexcept { return j_; }
+  /// Number of contour samples m the step takes on the search ellipse (c, Sigma) (step 1).
+  [[nodiscard]] int contour_samples(const SearchEllipse& ellipse) const noexcept;
+  /// Perimeter of the search contour {(y-c)^T Sigma^-1 (y-c) = J} [px], Ramanujan's
+  /// approximation pi (3(a+b) - sqrt((3a+b)(a+3b))) with a, b the semi-axes.
+  [[nodiscard]] double contour_length(const SearchEllipse& ellipse) const noexcept;
 
   /// The paper's initialisation (Sec. 3.1): target centres at the given pixels (colours read from
   /// frame), and a circle centred on their centroid c whose contour passes through the background

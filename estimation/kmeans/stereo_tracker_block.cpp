@@ -31,6 +31,10 @@ KMeansTrackerParams kmeans_tracker_params_from_yaml(const model::config::ConfigN
   p.min_target_pixels = node.get_or("min_target_pixels", p.min_target_pixels);
   p.min_semi_axis_px = node.get_or("min_semi_axis_px", p.min_semi_axis_px);
   p.box_kmeans_iterations = node.get_or("box_kmeans_iterations", p.box_kmeans_iterations);
+  p.contour_sample_spacing_px = node.get_or("contour_sample_spacing_px", p.contour_sample_spacing_px);
+  p.max_non_target_centres = node.get_or("max_non_target_centres", p.max_non_target_centres);
+  p.interior_sectors = node.get_or("interior_sectors", p.interior_sectors);
+  p.interior_min_pixels = node.get_or("interior_min_pixels", p.interior_min_pixels);
   try {
     (void)KMeansTracker(p);
   } catch (const std::invalid_argument& e) {

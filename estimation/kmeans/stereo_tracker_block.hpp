@@ -56,7 +56,9 @@ struct StereoTrackerParams {
 };
 
 /// Reads a KMeansTrackerParams mapping (non_target_centres, mass_percent, colour_weights [3],
-/// position_scale, min_target_pixels, min_semi_axis_px, box_kmeans_iterations; all optional).
+/// position_scale, min_target_pixels, min_semi_axis_px, box_kmeans_iterations,
+/// contour_sample_spacing_px, max_non_target_centres, interior_sectors, interior_min_pixels; all
+/// optional, defaults those of KMeansTrackerParams).
 /// @throws model::config::ConfigError naming file and key.
 [[nodiscard]] KMeansTrackerParams kmeans_tracker_params_from_yaml(const model::config::ConfigNode& node);
 
@@ -91,7 +93,7 @@ struct StereoFrameResult {
 ///     (both cameras' current rotations, R_BC = R_y(pan) R_x(tilt)), y_d (eq. 11), shift the
 ///     constrained camera's centre by (0, w y_d) (eq. 12);
 ///  5. triangulate the two visual lines through the (shifted) centres.
-/// State x_d = [initialised, packed left state, packed right state] (1 + 2 * 210).
+/// State x_d = [initialised, packed left state, packed right state] (1 + 2 * kPackedSize).
 /// Outputs are this frame's results (direct feedthrough from the frames and angles: the image
 /// is processed within the frame, as in the paper's loop); a frame that is not CV_8UC3 leaves
 /// the state unchanged (status kBadFrame).

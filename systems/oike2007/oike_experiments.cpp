@@ -311,12 +311,24 @@ class HeadExperiment final : public Experiment {
     std::vector<double> all;
     const char* names[2] = {"left", "right"};
     std::string csv = "frame,s_left_pan,s_right_pan,true_distance_left,R_left,R_right,size_px_left,size_px_right,"
-                      "truth_u_left,truth_u_right,centre_u_left,centre_u_right\n";
+                      "truth_u_left,truth_u_right,centre_u_left,centre_u_right,truth_v_left,truth_v_right,"
+                      "centre_v_left,centre_v_right,centre_error_px_left,centre_error_px_right,true_size_px_left,"
+                      "true_size_px_right\n";
+    // The head's true image size in the tracker's measure (target_image_size): a uniform ellipse
+    // with semi-axes a, b has 4 det(Sigma)^(1/4) = 2 sqrt(a b); pinhole image of the x and y semi-axes.
+    const Eigen::Vector3d axes = scene_.target.semi_axes();
+    const auto true_size = [&](size_t k, size_t i) {
+      return 2.0 * std::sqrt(axes.x() * axes.y()) * r.focal_length[k][i] / (r.true_distance[k][i] * config_.camera.pixel_pitch);
+    };
     for (size_t k = 0; k < r.s.size(); ++k) {
-      csv += fmt::format("{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f}\n", k,
-                         kDeg * r.s[k][0][0], kDeg * r.s[k][1][0], r.true_distance[k][0], r.reliability[k][0],
+      csv += fmt::format("{},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},"
+                         "{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f}\n",
+                         k, kDeg * r.s[k][0][0], kDeg * r.s[k][1][0], r.true_distance[k][0], r.reliability[k][0],
                          r.reliability[k][1], r.size_px[k][0], r.size_px[k][1], r.truth_px[k][0].x(),
-                         r.truth_px[k][1].x(), r.centre[k][0].x(), r.centre[k][1].x());
+                         r.truth_px[k][1].x(), r.centre[k][0].x(), r.centre[k][1].x(), r.truth_px[k][0].y(),
+                         r.truth_px[k][1].y(), r.centre[k][0].y(), r.centre[k][1].y(),
+                         (r.centre[k][0] - r.truth_px[k][0]).norm(), (r.centre[k][1] - r.truth_px[k][1]).norm(),
+                         true_size(k, 0), true_size(k, 1));
     }
     for (int cam = 0; cam < 2; ++cam) {
       const auto e = inter_frame_error(r, cam, 0);

@@ -18,6 +18,10 @@ KMeansTrackerState sample_state() {
   for (int j = 0; j < kMaxNonTargetCentres; ++j) {
     s.non_target[static_cast<std::size_t>(j)] << 5.0 * j, 3.0, -j, 100.0 + j, 50.0 + 2.0 * j;
   }
+  s.m_interior = 5;
+  for (int j = 0; j < kMaxInteriorCentres; ++j) {
+    s.interior[static_cast<std::size_t>(j)] << 7.0 * j, -1.0, j, 310.0 - j, 60.5 + j;
+  }
   s.ellipse.centre = Eigen::Vector2d(321.25, 239.75);
   s.ellipse.covariance << 130.0, -12.5, -12.5, 75.0;
   s.target_pixels = 1200;
@@ -27,7 +31,7 @@ KMeansTrackerState sample_state() {
 }
 
 TEST(KMeansTrackerState, PackedSizeIsFixed) {
-  EXPECT_EQ(KMeansTrackerState::kPackedSize, 10 + 5 * 8 + 5 * 32);
+  EXPECT_EQ(KMeansTrackerState::kPackedSize, 10 + 5 * 8 + 5 * 64 + 1 + 5 * 16);
   EXPECT_EQ(KMeansTrackerState{}.pack().size(), KMeansTrackerState::kPackedSize);
 }
 
@@ -52,6 +56,10 @@ TEST(KMeansTrackerState, PackUnpackRoundTrip) {
   for (std::size_t j = 0; j < s.non_target.size(); ++j) {
     EXPECT_EQ(u.non_target[j], s.non_target[j]);
   }
+  EXPECT_EQ(u.m_interior, 5);
+  for (std::size_t j = 0; j < s.interior.size(); ++j) {
+    EXPECT_EQ(u.interior[j], s.interior[j]);
+  }
 }
 
 TEST(KMeansTrackerState, PackIntoPreSizedVectorAndRejectWrongSizes) {
@@ -62,6 +70,9 @@ TEST(KMeansTrackerState, PackIntoPreSizedVectorAndRejectWrongSizes) {
   EXPECT_THROW(sample_state().pack(wrong), std::invalid_argument);
   EXPECT_THROW((void)KMeansTrackerState::unpack(wrong), std::invalid_argument);
   v[0] = kMaxTargetCentres + 1;
+  EXPECT_THROW((void)KMeansTrackerState::unpack(v), std::invalid_argument);
+  sample_state().pack(v);
+  v[10 + 5 * kMaxTargetCentres + 5 * kMaxNonTargetCentres] = kMaxInteriorCentres + 1;  // m_interior
   EXPECT_THROW((void)KMeansTrackerState::unpack(v), std::invalid_argument);
 }
 

@@ -4,7 +4,9 @@
 // a moving multi-coloured target.
 #include "estimation/kmeans/kmeans_tracker.hpp"
 
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -346,6 +348,155 @@ TEST(KMeansTracker, RejectsBadParametersNamingTheField) {
   p = {};
   p.box_kmeans_iterations = 0;
   expect_field(p, "box_kmeans_iterations");
+  p = {};
+  p.contour_sample_spacing_px = -1.0;
+  expect_field(p, "contour_sample_spacing_px");
+  p = {};
+  p.max_non_target_centres = p.non_target_centres - 1;
+  expect_field(p, "max_non_target_centres");
+  p = {};
+  p.max_non_target_centres = kMaxNonTargetCentres + 1;
+  expect_field(p, "max_non_target_centres");
+  p = {};
+  p.interior_sectors = kMaxInteriorCentres + 1;
+  expect_field(p, "interior_sectors");
+  p = {};
+  p.interior_sectors = -1;
+  expect_field(p, "interior_sectors");
+  p = {};
+  p.interior_min_pixels = 0;
+  expect_field(p, "interior_min_pixels");
+}
+
+// Contour length and the number of contour samples. A circle of radius r has perimeter 2 pi r
+// (Ramanujan's formula is exact for it); the ellipse with semi-axes 2 and 1 has perimeter
+// 8 E(sqrt(3)/2) = 9.688448220547675 (complete elliptic integral, tabulated), which Ramanujan's
+// approximation matches to about 1e-4 relative.
+TEST(KMeansTracker, ContourSampleCountFollowsContourLength) {
+  const double j = test_j(99.0);
+  SearchEllipse circle;
+  circle.covariance = 40.0 * 40.0 / j * Eigen::Matrix2d::Identity();
+  SearchEllipse ellipse;
+  ellipse.covariance << 4.0 / j, 0.0, 0.0, 1.0 / j;
+  KMeansTrackerParams p;
+  EXPECT_EQ(KMeansTracker(p).contour_samples(circle), 16);  // spacing 0: the fixed m
+  EXPECT_NEAR(KMeansTracker(p).contour_length(circle), 2.0 * std::numbers::pi * 40.0, 1e-9);
+  EXPECT_NEAR(KMeansTracker(p).contour_length(ellipse), 9.688448220547675, 1e-3);
+  p.contour_sample_spacing_px = 4.0;
+  EXPECT_EQ(KMeansTracker(p).contour_samples(circle), 63);  // ceil(251.33 / 4)
+  p.contour_sample_spacing_px = 1.0;
+  EXPECT_EQ(KMeansTracker(p).contour_samples(circle), kMaxNonTargetCentres);  // capped
+  p.max_non_target_centres = 40;
+  EXPECT_EQ(KMeansTracker(p).contour_samples(circle), 40);
+  p.contour_sample_spacing_px = 100.0;
+  EXPECT_EQ(KMeansTracker(p).contour_samples(circle), 16);  // ceil(2.5) = 3, raised to m
+}
+
+// A 10 x 10 background patch whose colour is near the target's straddles the search circle
+// (radius 40) between two of the 16 contour samples (at 0 and 22.5 degrees; the patch is
+// centred at 11.25 degrees and misses both samples' pixels). The plain step has no non-target
+// centre of that colour, so the patch's pixels inside the circle become target pixels. With one
+// sample per 4 px of contour (63 samples, 4 px apart along the arc) a sample lands on the patch
+// and the step finds exactly the 1200 rectangle pixels again.
+TEST(KMeansTracker, DenseContourSamplingRejectsPatchBetweenSamples) {
+  constexpr Bgr kOrange{40, 40, 190};  // 25 levels from kRed in YUV, > 150 from kGreen
+  cv::Mat frame = uniform_frame(kGreen);
+  cv::rectangle(frame, cv::Rect(300, 220, 40, 30), scalar(kRed), cv::FILLED);
+  const cv::Rect patch(354, 238, 10, 10);  // around the contour point at 11.25 deg: (358.7, 242.3)
+  cv::rectangle(frame, patch, scalar(kOrange), cv::FILLED);
+  const Eigen::Vector2d c0(319.5, 234.5);
+  int patch_inside = 0;
+  for (int y = patch.y; y < patch.y + patch.height; ++y) {
+    for (int x = patch.x; x < patch.x + patch.width; ++x) {
+      patch_inside += ((x - c0.x()) * (x - c0.x()) + (y - c0.y()) * (y - c0.y()) <= 1600.0) ? 1 : 0;
+    }
+  }
+  ASSERT_GT(patch_inside, 20);
+  ASSERT_LT(patch_inside, 100);  // the patch crosses the contour
+  const auto in = circle_state({feature(kRed, 319.5, 234.5)}, c0, 40.0, test_j(99.0));
+
+  const KMeansStepResult plain = KMeansTracker(KMeansTrackerParams{}).step(frame, in);
+  ASSERT_EQ(plain.status, TrackStatus::kOk);
+  EXPECT_EQ(plain.state.target_pixels, 1200 + patch_inside);
+
+  KMeansTrackerParams dense;
+  dense.contour_sample_spacing_px = 4.0;
+  const KMeansStepResult fixed = KMeansTracker(dense).step(frame, in);
+  ASSERT_EQ(fixed.status, TrackStatus::kOk);
+  EXPECT_EQ(fixed.state.m_non_target, 63);
+  EXPECT_EQ(fixed.state.target_pixels, 1200);
+  EXPECT_NEAR(fixed.state.ellipse.centre.x(), 319.5, 1e-9);
+  EXPECT_NEAR(fixed.state.ellipse.centre.y(), 234.5, 1e-9);
+}
+
+// Interior non-target centres (the extension beyond the paper). Frame A: the red rectangle on a
+// background of the near-target colour kOrange; with 4 sectors (the diamond-angle quarters are
+// the image quadrants about c) each sector's centre is the mean feature of its non-target pixels:
+// colour exactly kOrange, position the centroid of the quadrant's circle pixels outside the
+// rectangle (counted here pixel by pixel). Frame B: green background and a 6 x 6 kOrange blob in
+// the ring between the rectangle and the contour, off the contour, so no contour sample of any
+// density sees it: the plain step counts it as target, the step given frame A's interior
+// centres rejects it.
+TEST(KMeansTracker, InteriorCentresRejectPatchInsideTheRing) {
+  constexpr Bgr kOrange{40, 40, 190};
+  const Eigen::Vector2d c0(319.5, 234.5);
+  const cv::Rect rect(300, 220, 40, 30);
+  const double j = test_j(99.0);
+  KMeansTrackerParams interior;
+  interior.interior_sectors = 4;
+  const KMeansTracker tracker(interior);
+
+  cv::Mat frame_a = uniform_frame(kOrange);
+  cv::rectangle(frame_a, rect, scalar(kRed), cv::FILLED);
+  const auto in_a = circle_state({feature(kRed, 319.5, 234.5)}, c0, 40.0, j);
+  const KMeansStepResult a = tracker.step(frame_a, in_a);
+  ASSERT_EQ(a.status, TrackStatus::kOk);
+  EXPECT_EQ(a.state.target_pixels, 1200);
+  ASSERT_EQ(a.state.m_interior, 4);
+  // Quadrant q of (dx, dy) = pixel - c0: 0 (dx >= 0, dy >= 0), 1 (dx < 0, dy >= 0),
+  // 2 (dx < 0, dy < 0), 3 (dx >= 0, dy < 0); c0 has half-integer coordinates, so no pixel is on an
+  // axis.
+  std::array<Eigen::Vector2d, 4> sum{};
+  std::array<int, 4> count{};
+  for (int y = 0; y < 480; ++y) {
+    for (int x = 0; x < 640; ++x) {
+      const double dx = x - c0.x();
+      const double dy = y - c0.y();
+      if (dx * dx + dy * dy > 1600.0 || rect.contains(cv::Point(x, y))) {
+        continue;
+      }
+      const int q = dy > 0 ? (dx > 0 ? 0 : 1) : (dx < 0 ? 2 : 3);
+      sum[static_cast<std::size_t>(q)] += Eigen::Vector2d(x, y);
+      ++count[static_cast<std::size_t>(q)];
+    }
+  }
+  for (std::size_t q = 0; q < 4; ++q) {
+    const Feature& f = a.state.interior[q];
+    EXPECT_NEAR((f.head<3>() - yuv_of(kOrange)).norm(), 0.0, 1e-3) << "sector " << q;
+    EXPECT_NEAR(f[3], sum[q].x() / count[q], 1e-9) << "sector " << q;
+    EXPECT_NEAR(f[4], sum[q].y() / count[q], 1e-9) << "sector " << q;
+  }
+
+  cv::Mat frame_b = uniform_frame(kGreen);
+  cv::rectangle(frame_b, rect, scalar(kRed), cv::FILLED);
+  // Blob pixels (342..347, 250..255): 22.5..27.5 px right of and 15.5..20.5 px below c0, at most
+  // 34.3 px from it: outside the rectangle, inside the circle, > 5 px from the contour.
+  cv::rectangle(frame_b, cv::Rect(342, 250, 6, 6), scalar(kOrange), cv::FILLED);
+  auto in_b = circle_state({feature(kRed, 319.5, 234.5)}, c0, 40.0, j);
+  KMeansTrackerParams dense;
+  dense.contour_sample_spacing_px = 1.0;  // every contour pixel (up to the capacity)
+  const KMeansStepResult plain = KMeansTracker(dense).step(frame_b, in_b);
+  ASSERT_EQ(plain.status, TrackStatus::kOk);
+  EXPECT_EQ(plain.state.target_pixels, 1200 + 36);
+
+  in_b.m_interior = a.state.m_interior;
+  in_b.interior = a.state.interior;
+  const KMeansStepResult fixed = tracker.step(frame_b, in_b);
+  ASSERT_EQ(fixed.status, TrackStatus::kOk);
+  EXPECT_EQ(fixed.state.target_pixels, 1200);
+  // The paper's contour-only step ignores interior centres in the state.
+  const KMeansStepResult paper = KMeansTracker(KMeansTrackerParams{}).step(frame_b, in_b);
+  EXPECT_EQ(paper.state.target_pixels, 1200 + 36);
 }
 
 // A three-band disc (red / blue / yellow, radius 24 px) moving 5 px per frame to the right and

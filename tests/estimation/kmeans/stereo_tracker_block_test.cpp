@@ -2,6 +2,8 @@
 // a synthetic pair in which the constrained camera's centre is moved onto the epipolar line.
 #include "estimation/kmeans/stereo_tracker_block.hpp"
 
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -27,6 +29,33 @@ TEST(TargetImageSize, DiscDiameter) {
   KMeansTrackerState s;
   s.ellipse.covariance = Eigen::Matrix2d::Identity() * (10.0 * 10.0 / 4.0);
   EXPECT_NEAR(target_image_size(s), 20.0, 1e-12);
+}
+
+// The tracker keys of the Oike configs, including the non-target sampling options; omitted keys
+// keep KMeansTrackerParams' defaults (the paper's contour-only sampling), bad values name the key.
+TEST(KMeansTrackerParamsFromYaml, ReadsSamplingOptionsAndNamesBadValues) {
+  const auto doc = model::config::ConfigDocument::load_string(
+      "tracker:\n  non_target_centres: 12\n  contour_sample_spacing_px: 3.5\n  max_non_target_centres: 48\n"
+      "  interior_sectors: 8\n  interior_min_pixels: 5\n",
+      "t.yaml");
+  const KMeansTrackerParams p = kmeans_tracker_params_from_yaml(doc.root().child("tracker"));
+  EXPECT_EQ(p.non_target_centres, 12);
+  EXPECT_EQ(p.contour_sample_spacing_px, 3.5);
+  EXPECT_EQ(p.max_non_target_centres, 48);
+  EXPECT_EQ(p.interior_sectors, 8);
+  EXPECT_EQ(p.interior_min_pixels, 5);
+  const auto empty = model::config::ConfigDocument::load_string("tracker:\n  mass_percent: 99.0\n", "e.yaml");
+  const KMeansTrackerParams d = kmeans_tracker_params_from_yaml(empty.root().child("tracker"));
+  EXPECT_EQ(d.contour_sample_spacing_px, 0.0);
+  EXPECT_EQ(d.interior_sectors, 0);
+  const auto bad = model::config::ConfigDocument::load_string("tracker:\n  interior_sectors: 17\n", "b.yaml");
+  try {
+    (void)kmeans_tracker_params_from_yaml(bad.root().child("tracker"));
+    FAIL() << "no throw";
+  } catch (const model::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("interior_sectors"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("b.yaml"), std::string::npos) << e.what();
+  }
 }
 
 StereoTrackerParams pair_params(CouplingMethod method) {
