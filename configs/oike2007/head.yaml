@@ -50,9 +50,18 @@ pid:
   tilt: {kp: 0.9, ki: 0.3, kd: 0.05}
 
 tracker:
-  non_target_centres: 16
+  non_target_centres: 16          # m, contour samples (eq. 2)
   mass_percent: 99.0
   position_scale: 16.0
+  # The paper samples non-target centres only on the ellipse contour. 0 here (the default of
+  # every key below) is that: contour_sample_spacing_px 0 takes exactly m samples (> 0: one per
+  # that many px of contour, up to max_non_target_centres = 64); interior_sectors 0 adds none.
+  contour_sample_spacing_px: 0.0
+  # Extension beyond the paper (docs/oike2007.md, "Why the head is lost"): the mean feature of
+  # the last frame's non-target pixels in each of 16 sectors of the ellipse is a further
+  # non-target centre, for background inside the ellipse that no contour sample represents.
+  interior_sectors: 16
+  interior_min_pixels: 10
 
 initialisation:
   box_scale: 0.9
@@ -68,12 +77,17 @@ scene:
     velocity: [-1.0, 0.0, 0.0]      # m/s, walking speed: x = 0 (closest) at t = 2.667 s = frame 80
     bob_amplitude: 0.02             # m, vertical bob of the gait
     bob_frequency: 2.0              # Hz, two steps per second
+  # An indoor wall 6 m behind the walker: a grey wall (the Mondrian's ground) with 250
+  # furniture-scale surfaces (doors, cabinets, panels, posters: 0.3-2.0 m), about 5 per
+  # field of view. Until 2026-12-13 this was the dense Mondrian of head_dense_background.yaml
+  # (2000 patches of 0.15-1.0 m, about 40 per field of view); docs/oike2007.md explains the
+  # change and reports the tracker on both.
   background:
     distance: 6.0
     width: 20.0
     height: 10.0
     texel: 0.01
-    min_patch: 0.15
-    max_patch: 1.0
-    patches: 2000
+    min_patch: 0.3
+    max_patch: 2.0
+    patches: 250
     seed: 11

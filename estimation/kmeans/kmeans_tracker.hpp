@@ -35,7 +35,7 @@ namespace saccade::estimation::kmeans {
 /// sectors around the ellipse centre (sectors with fewer than interior_min_pixels such pixels
 /// give none). interior_sectors = 0 is the paper's contour-only sampling.
 struct KMeansTrackerParams {
-  int non_target_centres = 16;        ///< m, contour samples per frame (1..kMaxNonTargetCentres)
+  int non_target_centres = 16;        ///< m, contour samples (the minimum if spacing > 0; 1..kMax...)
   double contour_sample_spacing_px = 0.0;  ///< s, px of contour per sample; 0: fixed m (>= 0)
   int max_non_target_centres = kMaxNonTargetCentres;  ///< cap on m when s > 0 (m..kMax...)
   int interior_sectors = 0;           ///< K, interior non-target sectors (0..kMaxInteriorCentres)
