@@ -53,13 +53,15 @@ tracker:
   non_target_centres: 16          # m, contour samples (eq. 2)
   mass_percent: 99.0
   position_scale: 16.0
-  # The paper samples non-target centres only on the ellipse contour. 0 here (the default of
-  # every key below) is that: contour_sample_spacing_px 0 takes exactly m samples (> 0: one per
-  # that many px of contour, up to max_non_target_centres = 64); interior_sectors 0 adds none.
+  # Non-target sampling. The paper samples only on the ellipse contour, which is what the
+  # defaults (keys omitted) give: contour_sample_spacing_px 0 (default) takes exactly m contour
+  # samples (> 0: one per that many px of contour, up to max_non_target_centres, default 64);
+  # interior_sectors 0 (default) adds no interior centres.
   contour_sample_spacing_px: 0.0
-  # Extension beyond the paper (docs/oike2007.md, "Why the head is lost"): the mean feature of
-  # the last frame's non-target pixels in each of 16 sectors of the ellipse is a further
-  # non-target centre, for background inside the ellipse that no contour sample represents.
+  # Extension beyond the paper (docs/oike2007.md, "Why the head was lost, and what fixed it"):
+  # the mean feature of the last frame's non-target pixels in each of 16 sectors of the ellipse
+  # (sectors with at least interior_min_pixels, default 10) is a further non-target centre, for
+  # background inside the ellipse that no contour sample represents. 0 = the paper.
   interior_sectors: 16
   interior_min_pixels: 10
 
@@ -79,9 +81,9 @@ scene:
     bob_frequency: 2.0              # Hz, two steps per second
   # An indoor wall 6 m behind the walker: a grey wall (the Mondrian's ground) with 250
   # furniture-scale surfaces (doors, cabinets, panels, posters: 0.3-2.0 m), about 5 per
-  # field of view. Until 2026-12-13 this was the dense Mondrian of head_dense_background.yaml
-  # (2000 patches of 0.15-1.0 m, about 40 per field of view); docs/oike2007.md explains the
-  # change and reports the tracker on both.
+  # field-of-view area. Until 2026-12-13 this was the dense Mondrian of
+  # head_dense_background.yaml (2000 patches of 0.15-1.0 m, about 40 per field-of-view area);
+  # docs/oike2007.md explains the change and reports the tracker on both.
   background:
     distance: 6.0
     width: 20.0

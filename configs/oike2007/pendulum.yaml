@@ -54,13 +54,15 @@ tracker:
   non_target_centres: 16          # m, contour samples (eq. 2)
   mass_percent: 99.0
   position_scale: 16.0
-  # The paper samples non-target centres only on the ellipse contour. 0 here (the default of
-  # every key below) is that: contour_sample_spacing_px 0 takes exactly m samples (> 0: one per
-  # that many px of contour, up to max_non_target_centres = 64); interior_sectors 0 adds none.
+  # Non-target sampling. The paper samples only on the ellipse contour, which is what the
+  # defaults (keys omitted) give: contour_sample_spacing_px 0 (default) takes exactly m contour
+  # samples (> 0: one per that many px of contour, up to max_non_target_centres, default 64);
+  # interior_sectors 0 (default) adds no interior centres.
   contour_sample_spacing_px: 0.0
-  # Extension beyond the paper (docs/oike2007.md, "Why the head is lost"): the mean feature of
-  # the last frame's non-target pixels in each of 16 sectors of the ellipse is a further
-  # non-target centre, for background inside the ellipse that no contour sample represents.
+  # Extension beyond the paper (docs/oike2007.md, "Why the head was lost, and what fixed it"):
+  # the mean feature of the last frame's non-target pixels in each of 16 sectors of the ellipse
+  # (sectors with at least interior_min_pixels, default 10) is a further non-target centre, for
+  # background inside the ellipse that no contour sample represents. 0 = the paper.
   interior_sectors: 16
   interior_min_pixels: 10
 
