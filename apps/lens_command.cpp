@@ -46,6 +46,16 @@ void print_report(const nlohmann::json& report) {
   }
   fmt::print("\n");
 }
+// What a calibration file changed: each camera's intrinsics and optical centre in the head frame.
+void print_calibration(const model::optics::CameraHeadConfig& head) {
+  fmt::print("calibration {}:\n", *head.calibration_file);
+  for (const auto& c : head.head.cameras()) {
+    const Eigen::Vector3d p = 1e3 * c.position_H;
+    fmt::print("  camera {} ({}): fx {:.2f} fy {:.2f} cx {:.2f} cy {:.2f} px, centre in H [{:.2f}, {:.2f}, {:.2f}] mm\n",
+               c.number, head.camera_names[static_cast<size_t>(c.number - 1)], c.intrinsics.fx(), c.intrinsics.fy(),
+               c.intrinsics.cx(), c.intrinsics.cy(), p.x(), p.y(), p.z());
+  }
+}
 }  // namespace
 
 void add_lens_command(CLI::App& app, int& exit_code) {
@@ -60,6 +70,7 @@ void add_lens_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--depth", *depths, "Depths z [m] at which to print E_i")->capture_default_str();
   cmd->callback([config, out, depths, &exit_code] {
     const auto head = model::optics::load_camera_head_config(*config);
+    if (head.calibration_file) print_calibration(head);
     const auto model = head.error_model();
     const nlohmann::json report = model::optics::lens_report_json(model, *depths, head.switching_points);
     print_report(report);

@@ -71,6 +71,19 @@ ConfigNode ConfigNode::child(std::string_view key) const {
   return ConfigNode(doc_, node, full_key(key));
 }
 
+std::vector<double> ConfigNode::get_matrix(std::string_view key, size_t rows, size_t cols) const {
+  const YAML::Node node = required(key);
+  const std::string shape = fmt::format("must be a {}x{} matrix written as a list of {} rows", rows, cols, rows);
+  if (!node.IsSequence() || node.size() != rows) fail(key, shape);
+  std::vector<double> out;
+  for (size_t i = 0; i < rows; ++i) {
+    const std::string row_key = fmt::format("{}[{}]", key, i);
+    if (!node[i].IsSequence() || node[i].size() != cols) fail(row_key, fmt::format("must be a list of {} numbers", cols));
+    for (size_t j = 0; j < cols; ++j) out.push_back(convert<double>(node[i][j], fmt::format("{}[{}]", row_key, j)));
+  }
+  return out;
+}
+
 std::optional<ConfigNode> ConfigNode::optional_child(std::string_view key) const {
   const auto node = find(key);
   if (!node) return std::nullopt;

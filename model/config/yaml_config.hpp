@@ -80,6 +80,10 @@ class ConfigNode {
     if (v.size() != n) fail(key, "must have " + std::to_string(n) + " elements (got " + std::to_string(v.size()) + ")");
     return v;
   }
+  /// Required matrix of `rows` x `cols` numbers written as a list of rows
+  /// (`K: [[fx, 0, cx], [0, fy, cy], [0, 0, 1]]`), returned row-major.
+  /// @throws ConfigError naming the key (and the element, e.g. "K[0][1]") if it is not.
+  [[nodiscard]] std::vector<double> get_matrix(std::string_view key, size_t rows, size_t cols) const;
   /// Required mapping child. @throws ConfigError if missing or not a mapping.
   [[nodiscard]] ConfigNode child(std::string_view key) const;
   /// Optional mapping child.

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/LU>
+
 namespace saccade::model::optics {
 namespace {
 
@@ -35,6 +37,12 @@ CameraHead::CameraHead(std::vector<HeadCamera> cameras, PanTiltMount mount)
     }
     require_finite(cameras_[k].position_H,
                    "camera " + std::to_string(expected) + " position");
+    const Eigen::Matrix3d& R = cameras_[k].R_HC;
+    if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 ||
+        std::abs(R.determinant() - 1.0) > 1e-9) {
+      throw std::invalid_argument("camera " + std::to_string(expected) +
+                                  " orientation R_HC is not a rotation matrix");
+    }
   }
   require_finite(mount_.base_offset, "base_offset");
   require_finite(mount_.tilt_axis_offset, "tilt_axis_offset");
@@ -67,10 +75,15 @@ Eigen::Isometry3d CameraHead::X_WH(double pan, double tilt) const {
   return X_WP * X_PT * X_TH;
 }
 
+Eigen::Isometry3d HeadCamera::X_HC() const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R_HC;
+  X.translation() = position_H;
+  return X;
+}
+
 Eigen::Isometry3d CameraHead::X_WC(int number, double pan, double tilt) const {
-  Eigen::Isometry3d X_HC = Eigen::Isometry3d::Identity();
-  X_HC.translation() = camera(number).position_H;
-  return X_WH(pan, tilt) * X_HC;
+  return X_WH(pan, tilt) * camera(number).X_HC();
 }
 
 PanTiltAxes CameraHead::axes(double pan, double /*tilt*/) const {

@@ -12,9 +12,10 @@
 //      which is the P x axis through that point.
 //   H  head: parallel to T, origin at `head_offset` (in T), the centre of the plane z_H = 0
 //      holding the cameras' optical centres (Zhao et al. Fig. 1: centres on z = 0).
-//   C_i camera i: parallel to H (parallel optical axes along +z_H), origin at the optical
-//      centre `position_H` of camera i.
-//   X_WC(pan, tilt) = X_WP(pan) * X_PT(tilt) * X_TH * X_HC.
+//   C_i camera i: origin at the optical centre `position_H` of camera i, orientation `R_HC`
+//      in H. Nominally R_HC = I (parallel optical axes along +z_H); a calibration file
+//      (head_calibration.hpp) may set it.
+//   X_WC(pan, tilt) = X_WP(pan) * X_PT(tilt) * X_TH * X_HC,  X_HC = [R_HC, position_H].
 // Signs: positive pan turns the optical axes towards +x (to the right, R_y(pan) z =
 // (sin pan, 0, cos pan)); positive tilt turns them up (towards -y, R_x(tilt) z =
 // (0, -sin tilt, cos tilt)). Angles in rad, lengths in m.
@@ -60,6 +61,10 @@ struct HeadCamera {
   Eigen::Vector3d position_H;  ///< optical centre in H [m]
   ThinLens lens;
   CameraIntrinsics intrinsics;
+  Eigen::Matrix3d R_HC = Eigen::Matrix3d::Identity();  ///< orientation of C in H (identity: parallel)
+
+  /// X_HC = [R_HC, position_H].
+  [[nodiscard]] Eigen::Isometry3d X_HC() const;
 };
 
 /// Which lens distance the pinhole model uses for fx = distance / delta.
@@ -72,7 +77,8 @@ enum class PinholeDistance {
 class CameraHead {
  public:
   /// @throws std::invalid_argument if cameras is empty, numbers are not 1..I in order, or an
-  ///         offset/position is not finite (the message names the camera or field)
+  ///         offset/position is not finite or R_HC is not a rotation (the message names the
+  ///         camera or field)
   CameraHead(std::vector<HeadCamera> cameras, PanTiltMount mount);
 
   [[nodiscard]] int camera_count() const { return static_cast<int>(cameras_.size()); }

@@ -3,6 +3,9 @@
 // are re-thrown with that key.
 #include "model/optics/camera_head_config.hpp"
 
+#include "model/optics/head_calibration.hpp"
+
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -71,6 +74,33 @@ HeadCamera parse_camera(const ConfigNode& node, int expected_number, std::size_t
   return HeadCamera{number, position, lens, intrinsics};
 }
 
+// Replaces intrinsics and poses by the calibration file's (rule in head_calibration.hpp).
+std::string apply_calibration(const ConfigNode& root, const std::vector<ConfigNode>& cams, const Sensor& sensor,
+                              const std::vector<std::string>& names, std::vector<HeadCamera>& cameras,
+                              PanTiltMount& mount) {
+  for (const ConfigNode& c : cams) {
+    for (const char* key : {"intrinsics", "distortion"}) {
+      if (c.has(key)) c.fail(key, "cannot be given together with 'calibration' (the file sets it)");
+    }
+  }
+  const std::string file = root.resolve_path(root.get<std::string>("calibration"));
+  HeadCalibration calibration;
+  try {
+    calibration = load_head_calibration(file, names, sensor.width, sensor.height);
+  } catch (const std::runtime_error& e) {
+    root.fail("calibration", e.what());
+  }
+  const std::vector<Eigen::Isometry3d> poses =
+      calibration.camera_poses_in_head(cameras.front().X_HC(), mount.head_offset);
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    cameras[k].intrinsics = calibration.cameras[k].intrinsics;
+    cameras[k].position_H = poses[k].translation();
+    cameras[k].R_HC = poses[k].linear();
+  }
+  if (calibration.tilt_axis_offset) mount.tilt_axis_offset = *calibration.tilt_axis_offset;
+  return file;
+}
+
 }  // namespace
 
 MeasurementErrorModel CameraHeadConfig::error_model() const {
@@ -108,9 +138,16 @@ CameraHeadConfig parse_camera_head_config(const ConfigNode& root) {
   const std::vector<ConfigNode> cams = root.children("cameras");
   if (cams.empty()) root.fail("cameras", "must be a non-empty list");
   std::vector<HeadCamera> cameras;
+  std::vector<std::string> names;
+  std::set<std::string> unique;
   for (std::size_t k = 0; k < cams.size(); ++k) {
     cameras.push_back(parse_camera(cams[k], static_cast<int>(k) + 1, cams.size(), sensor, pinhole, array_pitch));
+    names.push_back(cams[k].get_or<std::string>("name", std::to_string(k + 1)));
+    if (names.back().empty()) cams[k].fail("name", "must not be empty");
+    if (!unique.insert(names.back()).second) cams[k].fail("name", "'" + names.back() + "' is used twice");
   }
+  std::optional<std::string> calibration_file;
+  if (root.has("calibration")) calibration_file = apply_calibration(root, cams, sensor, names, cameras, mount);
 
   SwitchingPointChoice choice;
   if (root.is_list("switching_points")) {
@@ -122,7 +159,7 @@ CameraHeadConfig parse_camera_head_config(const ConfigNode& root) {
   }
 
   CameraHeadConfig config{build(root, "cameras", [&] { return CameraHead(std::move(cameras), mount); }),
-                          sensor.pixel_pitch, sensor.width, object_width, choice};
+                          sensor.pixel_pitch, sensor.width, object_width, choice, names, calibration_file};
   // Validate the configured switching points now, not when first used.
   const MeasurementErrorModel model = build(root, "object_width_m", [&] { return config.error_model(); });
   if (choice.source == SwitchingPointSource::kConfigured) {

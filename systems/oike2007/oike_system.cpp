@@ -27,7 +27,9 @@ void Mux2::output(double, const model::BlockState&, const model::InputPorts& u, 
 }
 
 Eigen::Vector3d OikeSystemConfig::centre(int i) const {
-  return Eigen::Vector3d((i == 0 ? -0.5 : 0.5) * camera.baseline, 0.0, 0.0);
+  const Eigen::Vector3d left(-0.5 * camera.baseline, 0.0, 0.0);
+  if (i == 1 && camera.calibration) return left + camera.calibration->cameras[1].X_C1C.translation();
+  return i == 0 ? left : Eigen::Vector3d(0.5 * camera.baseline, 0.0, 0.0);
 }
 
 namespace {
@@ -62,6 +64,18 @@ OikeSystemConfig OikeSystemConfig::from_yaml(const ConfigNode& root) {
   if (!(c.camera.f_number > 0.0)) cam.fail("f_number", "must be > 0");
   if (!(c.camera.exposure >= 0.0 && c.camera.exposure <= T)) cam.fail("exposure", "must lie in [0, 1/frame_rate]");
   if (!(c.camera.baseline > 0.0)) cam.fail("baseline", "must be > 0");
+  if (cam.has("calibration")) {
+    const std::string file = cam.resolve_path(cam.get<std::string>("calibration"));
+    try {
+      c.camera.calibration = model::optics::load_head_calibration(file, {"left", "right"}, c.camera.width, c.camera.height);
+    } catch (const std::runtime_error& e) {
+      cam.fail("calibration", e.what());
+    }
+    const auto& cal = *c.camera.calibration;
+    if (cal.tilt_axis_offset || cal.cameras[0].X_TC || cal.cameras[1].X_TC) {
+      cam.fail("calibration", file + ": a hand_eye section is not supported by the Oike system (two separate units)");
+    }
+  }
   auto& s = c.camera.sensor;
   s.width = c.camera.width;
   s.height = c.camera.height;
@@ -166,10 +180,11 @@ std::shared_ptr<const model::optics::CameraHead> fv_ptz_head(const OikeSystemCon
   const double f0 = c.zoom.initial_focal_length;
   const model::optics::ThinLens lens(f0, c.camera.f_number, c.focus.in_focus_distance(c.focus.initial_position));
   const auto intrinsics =
-      model::optics::CameraIntrinsics::from_lens(f0, c.camera.pixel_pitch, c.camera.width, c.camera.height);
-  return std::make_shared<const model::optics::CameraHead>(
-      std::vector<model::optics::HeadCamera>{model::optics::HeadCamera{1, Eigen::Vector3d::Zero(), lens, intrinsics}},
-      mount);
+      c.camera.calibration ? c.camera.calibration->cameras[static_cast<std::size_t>(i)].intrinsics
+                           : model::optics::CameraIntrinsics::from_lens(f0, c.camera.pixel_pitch, c.camera.width, c.camera.height);
+  model::optics::HeadCamera camera{1, Eigen::Vector3d::Zero(), lens, intrinsics};
+  if (c.camera.calibration) camera.R_HC = c.camera.calibration->cameras[static_cast<std::size_t>(i)].X_C1C.linear();
+  return std::make_shared<const model::optics::CameraHead>(std::vector<model::optics::HeadCamera>{camera}, mount);
 }
 
 model::scene::CameraRenderSettings fv_ptz_render_settings(const OikeSystemConfig& c, int i) {

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -26,6 +27,7 @@
 #include "model/plants/ptu_velocity_unit.hpp"
 #include "model/plants/zoom_lens.hpp"
 #include "model/optics/camera_head.hpp"
+#include "model/optics/head_calibration.hpp"
 #include "model/scene/camera_render_block.hpp"
 #include "model/scene/renderer.hpp"
 #include "model/simulator_config.hpp"
@@ -47,6 +49,12 @@ struct OikeCameraConfig {
   double exposure = 1.0 / 60.0; ///< [s]
   double baseline = 0.3;        ///< [m], distance between the optical centres
   model::scene::SensorSettings sensor;
+  /// `camera.calibration: calib.yaml` (model/optics/camera_calibration_file.hpp, cameras named
+  /// left and right, intrinsics at the zoom's initial focal length): replaces both cameras'
+  /// intrinsics; the right unit's pan axis is placed at the calibrated right optical centre
+  /// (left centre + the calibrated left-to-right pose at pan = tilt = 0) and its camera turned
+  /// by the calibrated relative rotation. A hand_eye section is rejected (two separate units).
+  std::optional<model::optics::HeadCalibration> calibration;
 };
 
 struct OikeSystemConfig {
@@ -66,7 +74,8 @@ struct OikeSystemConfig {
   std::shared_ptr<const controllers::FocusTable> focus_table;  ///< required if any focus_control
   model::SimulatorConfig simulator;
 
-  /// Optical centre of camera i (0 left, 1 right): (-b/2, 0, 0), (b/2, 0, 0).
+  /// Optical centre of camera i (0 left, 1 right): (-b/2, 0, 0), (b/2, 0, 0); with a
+  /// calibration the right one is (-b/2, 0, 0) + the calibrated left-to-right offset.
   [[nodiscard]] Eigen::Vector3d centre(int i) const;
   /// Reads the keys frame_rate, frames, camera, render, ptu, zoom, focus, pid, tracker,
   /// initialisation, zoom_focus, simulator of `root`. @throws model::config::ConfigError

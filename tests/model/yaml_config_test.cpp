@@ -44,6 +44,14 @@ TEST(YamlConfig, MisspeltKeyIsNamedWithTheMissingOne) {
             "axis.yaml: key 'servo.damping' is missing; unknown key 'servo.dampng' looks like a misspelling of it");
 }
 
+TEST(YamlConfig, MatricesAreListsOfRowsWithElementErrors) {
+  auto doc = ConfigDocument::load_string("K: [[1, 2], [3, 4.5]]\nbad: [[1, 2], [3]]\nword: [[1, x], [3, 4]]\n", "m.yaml");
+  EXPECT_EQ(doc.root().get_matrix("K", 2, 2), (std::vector<double>{1, 2, 3, 4.5}));
+  EXPECT_THAT(error_of([&] { (void)doc.root().get_matrix("bad", 2, 2); }), HasSubstr("m.yaml: key 'bad[1]' must be a list of 2 numbers"));
+  EXPECT_THAT(error_of([&] { (void)doc.root().get_matrix("word", 2, 2); }), HasSubstr("key 'word[0][1]' must be a number, got 'x'"));
+  EXPECT_THAT(error_of([&] { (void)doc.root().get_matrix("K", 3, 2); }), HasSubstr("key 'K' must be a 3x2 matrix"));
+}
+
 TEST(YamlConfig, MalformedYamlNamesTheFileAndLine) {
   EXPECT_THAT(error_of([] { (void)ConfigDocument::load_string("a: [1, 2\nb: 3\n", "broken.yaml"); }),
               HasSubstr("broken.yaml: malformed YAML at line"));

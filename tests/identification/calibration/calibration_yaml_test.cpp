@@ -33,7 +33,7 @@ RigCalibration hand_made_rig() {
 
 TEST(CalibrationYaml, RoundTripIsExact) {
   const auto rig = hand_made_rig();
-  const auto loaded = parse_calibration_yaml(YAML::Load(calibration_yaml_text(rig, 0.25, {9, 6, 0.025})), "mem");
+  const auto loaded = parse_calibration_yaml(calibration_yaml_text(rig, 0.25, {9, 6, 0.025}), "mem");
   ASSERT_EQ(loaded.cameras.size(), 2U);
   for (std::size_t c = 0; c < 2; ++c) {
     EXPECT_EQ(loaded.cameras[c].name, rig.cameras[c].name);
@@ -49,7 +49,7 @@ TEST(CalibrationYaml, RoundTripIsExact) {
 
 TEST(CalibrationYaml, LoadedIntrinsicsWorkWithOpenCv) {
   const auto rig = hand_made_rig();
-  const auto& cam = parse_calibration_yaml(YAML::Load(calibration_yaml_text(rig)), "mem").camera("left");
+  const auto& cam = parse_calibration_yaml(calibration_yaml_text(rig), "mem").camera("left");
   // A point on the optical axis projects onto the principal point.
   std::vector<cv::Point2d> uv;
   cv::projectPoints(std::vector<cv::Point3d>{{0.0, 0.0, 1.0}}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
@@ -89,15 +89,18 @@ class CalibrationYamlFile : public ::testing::Test {
 
 TEST_F(CalibrationYamlFile, ErrorsNameTheFileAndTheKey) {
   const std::string file = (dir_ / "calib.yaml").string();
-  EXPECT_THAT(load_error("K:", "Kx:"), HasSubstr(file + ": cameras[0].K: missing"));
-  EXPECT_THAT(load_error("distortion: [", "distortion: [1, "), HasSubstr("cameras[0].distortion"));
-  EXPECT_THAT(load_error("image_size: [640", "image_size: [-640"), HasSubstr("cameras[0].image_size"));
-  EXPECT_THAT(load_error("to: right", "to: middle"), HasSubstr("extrinsics[0].to: 'middle'"));
-  EXPECT_THAT(load_error("baseline_m: ", "baseline_m: 1"), HasSubstr("extrinsics[0].baseline_m"));
-  EXPECT_THAT(load_error("R: [[", "R: [[2"), HasSubstr("extrinsics[0].R: not a rotation"));
-  EXPECT_THAT(load_error("name: right", "name: left"), HasSubstr("cameras[1].name"));
-  EXPECT_THAT(load_error("[[600.125, 0,", "[[600.125, x,"), HasSubstr("cameras[0].K[0][1]: expected a number"));
-  EXPECT_THAT(load_error("cameras:", "cams:"), HasSubstr(file + ": cameras: missing"));
+  EXPECT_THAT(load_error("K:", "Kx:"), HasSubstr(file + ": key 'cameras[0].K' is missing"));
+  EXPECT_THAT(load_error("distortion: [", "distortion: [1, "), HasSubstr("key 'cameras[0].distortion' must have 5"));
+  EXPECT_THAT(load_error("image_size: [640", "image_size: [-640"), HasSubstr("key 'cameras[0].image_size'"));
+  EXPECT_THAT(load_error("to: right", "to: middle"), HasSubstr("key 'extrinsics[0].to' 'middle' is not a camera"));
+  EXPECT_THAT(load_error("baseline_m: ", "baseline_m: 1"), HasSubstr("key 'extrinsics[0].baseline_m'"));
+  EXPECT_THAT(load_error("R: [[", "R: [[2"), HasSubstr("key 'extrinsics[0].R' is not a rotation"));
+  EXPECT_THAT(load_error("name: right", "name: left"), HasSubstr("key 'cameras[1].name' 'left' is used twice"));
+  EXPECT_THAT(load_error("[[600.125, 0,", "[[600.125, x,"), HasSubstr("key 'cameras[0].K[0][1]' must be a number"));
+  EXPECT_THAT(load_error("cameras:", "cams:"), HasSubstr(file + ": key 'cameras' is missing"));
+  // The strict reader: a key no reader knows is an error naming it and the file.
+  EXPECT_THAT(load_error("extrinsics:", "colour: red\nextrinsics:"), HasSubstr(file + ": unknown key 'colour'"));
+  EXPECT_THAT(load_error("    distortion:", "    skew: 0\n    distortion:"), HasSubstr("unknown key 'cameras[0].skew'"));
 }
 
 TEST_F(CalibrationYamlFile, MissingAndMalformedFilesAreNamed) {

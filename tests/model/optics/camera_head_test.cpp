@@ -151,5 +151,20 @@ TEST(CameraHead, RejectsMisnumberedCameras) {
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("base_offset")));
 }
 
+TEST(CameraHead, CameraOrientationInTheHeadTurnsItsAxis) {
+  // Camera 2 yawed by 90 degrees in H: its optical axis (+z_C) is +x_H, its x axis is -z_H.
+  std::vector<HeadCamera> cameras = zhao2011_camera_head().cameras();
+  cameras[1].R_HC = Eigen::AngleAxisd(kQuarter, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const CameraHead head(cameras, offset_mount());
+  const Eigen::Isometry3d X_WC = head.X_WC(2, 0.0, 0.0);
+  expect_near(X_WC.linear().col(2), Eigen::Vector3d::UnitX());
+  expect_near(X_WC.linear().col(0), -Eigen::Vector3d::UnitZ());
+  // The optical centre is unchanged: position_H + head offset + tilt-axis offset.
+  expect_near(X_WC.translation(), zhao2011_camera_position(2, kZhao2011ArrayPitch) + Eigen::Vector3d(0.0, -0.05, 0.05));
+  cameras[1].R_HC(0, 0) = 2.0;
+  EXPECT_THAT([&] { (void)CameraHead(cameras, {}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("camera 2 orientation R_HC is not a rotation")));
+}
+
 }  // namespace
 }  // namespace saccade::model::optics
