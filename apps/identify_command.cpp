@@ -5,6 +5,10 @@
 //   saccade identify lens DATASET_DIR --out lens.yaml [--object-width L]
 //   saccade identify cameras --board 9x6 --square 0.025 --camera left=DIR --camera right=DIR
 //                            --out calib.yaml [--json report.json]
+//   saccade identify hand-eye --board 9x6 --square 0.025 --calibration calib.yaml
+//                             --camera NAME=DIR [--camera ...] --angles angles.csv
+//                             --out hand_eye.yaml [--json report.json]
+//                             [--tilt-axis-offset X,Y,Z] [--estimate-tilt-offset]
 //
 // Each kind is one function add_identify_<kind>(identify, exit_code) installing a subcommand of
 // `identify`. Bad input
@@ -19,6 +23,8 @@
 #include "identification/calibration/calibrate_cameras.hpp"
 #include "identification/calibration/calibration_report.hpp"
 #include "identification/calibration/chessboard.hpp"
+#include "identification/calibration/hand_eye.hpp"
+#include "identification/calibration/hand_eye_output.hpp"
 #include "identification/lens/identify_lens.hpp"
 #include "identification/motor/identify_motor.hpp"
 #include "identification/motor/motor_log.hpp"
@@ -143,6 +149,59 @@ void add_identify_cameras(CLI::App& identify, int& exit_code) {
   });
 }
 
+void add_identify_hand_eye(CLI::App& identify, int& exit_code) {
+  auto* cmd = identify.add_subcommand(
+      "hand-eye", "Camera poses relative to the pan and tilt axes from chessboard views at known angles; see "
+                  "docs/camera-calibration.md");
+  auto board = std::make_shared<std::string>("9x6");
+  auto square = std::make_shared<double>(0.025);
+  auto calibration_file = std::make_shared<std::string>();
+  auto cameras = std::make_shared<std::vector<std::string>>();
+  auto angles = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<std::string>();
+  auto offset = std::make_shared<std::vector<double>>(std::vector<double>{0.0, 0.0, 0.0});
+  auto estimate_offset = std::make_shared<bool>(false);
+  cmd->add_option("--board", *board, "Inner corners, COLSxROWS")->capture_default_str();
+  cmd->add_option("--square", *square, "Square size [m]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--calibration", *calibration_file, "Prior calibration YAML (saccade identify cameras): intrinsics")
+      ->required();
+  cmd->add_option("--camera", *cameras, "NAME=DIR, one per camera (NAME as in the calibration)")->required();
+  cmd->add_option("--angles", *angles, "CSV with columns file, pan_rad, tilt_rad (one row per image file name)")
+      ->required();
+  cmd->add_option("--out", *out, "Calibration YAML with the hand_eye section to write")->required();
+  cmd->add_option("--json", *json, "Report JSON to write");
+  cmd->add_option("--tilt-axis-offset", *offset, "Tilt-axis offset p_PT [m] (x,y,z): held, or the start of z")
+      ->delimiter(',')
+      ->expected(3)
+      ->capture_default_str();
+  cmd->add_flag("--estimate-tilt-offset", *estimate_offset, "Estimate the tilt-axis offset's z (along the optical axis)");
+  cmd->callback([=, &exit_code] {
+    namespace calibration = identification::calibration;
+    calibration::HandEyeRequest request;
+    request.board = calibration::parse_chessboard(*board, *square);
+    request.calibration = *calibration_file;
+    for (const auto& arg : *cameras) request.cameras.push_back(calibration::parse_camera_folder(arg));
+    request.angles = *angles;
+    request.options.tilt_axis_offset = Eigen::Vector3d((*offset)[0], (*offset)[1], (*offset)[2]);
+    request.options.estimate_tilt_axis_offset = *estimate_offset;
+    model::optics::CameraCalibrationFile prior;
+    const auto result = calibration::calibrate_hand_eye(request, &prior);
+    calibration::write_hand_eye_outputs(result, prior, *out,
+                                        json->empty() ? std::nullopt : std::optional<std::filesystem::path>(*json));
+    for (const auto& cam : result.cameras) {
+      fmt::print("camera {}: t_TC [{:.2f}, {:.2f}, {:.2f}] mm, rms {:.4f} px, {} views used, {} rejected\n", cam.name,
+                 1e3 * cam.X_TC.t.x(), 1e3 * cam.X_TC.t.y(), 1e3 * cam.X_TC.t.z(), cam.rms_px, cam.views_used.size(),
+                 cam.views_rejected.size());
+    }
+    fmt::print("tilt-axis offset [{:.2f}, {:.2f}, {:.2f}] mm ({}); overall rms {:.4f} px\n", 1e3 * result.tilt_axis_offset.x(),
+               1e3 * result.tilt_axis_offset.y(), 1e3 * result.tilt_axis_offset.z(),
+               result.tilt_axis_offset_estimated ? "z estimated" : "held", result.rms_px);
+    fmt::print("wrote {}{}\n", *out, json->empty() ? "" : " and " + *json);
+    exit_code = 0;
+  });
+}
+
 }  // namespace
 
 void add_identify_command(CLI::App& app, int& exit_code) {
@@ -151,6 +210,7 @@ void add_identify_command(CLI::App& app, int& exit_code) {
   add_identify_motor(*identify, exit_code);
   add_identify_lens(*identify, exit_code);
   add_identify_cameras(*identify, exit_code);
+  add_identify_hand_eye(*identify, exit_code);
 }
 
 }  // namespace saccade::apps

@@ -2,7 +2,8 @@
 file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(sources AND TARGET saccade)
   add_executable(saccade_apps_tests ${sources})
-  target_link_libraries(saccade_apps_tests PRIVATE GTest::gtest GTest::gtest_main saccade_warnings)
+  # saccade::identification writes the rendered hand-eye dataset the CLI test runs on.
+  target_link_libraries(saccade_apps_tests PRIVATE GTest::gtest GTest::gtest_main saccade_warnings saccade::identification)
   target_compile_definitions(saccade_apps_tests PRIVATE
     SACCADE_CLI="$<TARGET_FILE:saccade>"
     SACCADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

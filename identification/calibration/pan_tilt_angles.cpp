@@ -1,0 +1,84 @@
+// CSV reader of the hand-eye angles; a header row is required so that a swapped pan/tilt column
+// cannot go unnoticed.
+#include "identification/calibration/pan_tilt_angles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace saccade::identification::calibration {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string field;
+  while (std::getline(ss, field, ',')) out.push_back(trim(field));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+std::map<std::string, PanTiltAngles> load_pan_tilt_angles(const std::filesystem::path& csv) {
+  const std::string name = csv.string();
+  std::ifstream in(csv);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the angles CSV", name));
+  std::string line;
+  int line_number = 0;
+  std::vector<std::string> header;
+  while (header.empty() && std::getline(in, line)) {
+    ++line_number;
+    if (!trim(line).empty()) header = split(line);
+  }
+  if (header.empty()) throw std::runtime_error(fmt::format("{}: empty angles CSV (expected a header file,pan_rad,tilt_rad)", name));
+  const auto column = [&](const std::string& key) {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == key) return i;
+    }
+    throw std::runtime_error(fmt::format("{}: missing column '{}' (the header must name file, pan_rad, tilt_rad)", name, key));
+  };
+  const std::size_t file_col = column("file");
+  const std::size_t pan_col = column("pan_rad");
+  const std::size_t tilt_col = column("tilt_rad");
+  const std::size_t needed = std::max({file_col, pan_col, tilt_col}) + 1;
+  std::map<std::string, PanTiltAngles> out;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> f = split(line);
+    if (f.size() < needed) {
+      throw std::runtime_error(fmt::format("{}:{}: expected {} fields, got {}", name, line_number, header.size(), f.size()));
+    }
+    const auto number = [&](std::size_t col) {
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(f[col], &used);
+        if (used == f[col].size() && std::isfinite(v)) return v;
+      } catch (const std::exception&) {
+      }
+      throw std::runtime_error(fmt::format("{}:{}: column '{}' must be a finite number, got '{}'", name, line_number,
+                                           header[col], f[col]));
+    };
+    const std::string file = f[file_col];
+    if (file.empty()) throw std::runtime_error(fmt::format("{}:{}: empty file name", name, line_number));
+    if (!out.emplace(file, PanTiltAngles{number(pan_col), number(tilt_col)}).second) {
+      throw std::runtime_error(fmt::format("{}:{}: file '{}' is listed twice", name, line_number, file));
+    }
+  }
+  return out;
+}
+
+}  // namespace saccade::identification::calibration
