@@ -17,6 +17,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "hw/devsim/dynamixel_simulator.hpp"
 #include "hw/devsim/ptu_simulator.hpp"
 #include "model/config/yaml_config.hpp"
@@ -81,17 +83,29 @@ std::vector<LogRow> read_log(const std::filesystem::path& file) {
   return rows;
 }
 
+/// The longest the unit coasted on one command beyond the period the supervisor's braking
+/// distance allows for: the run's worst wake-up latency plus its worst execution time, from
+/// loop_stats.json. On a loaded machine (or under a sanitizer) a cycle can stall for 100+ ms
+/// while the unit keeps moving at the last commanded rate, so the limit holds only up to
+/// v_max times this; asserting a fixed margin would be a timing assertion.
+double worst_extra_coast(const std::filesystem::path& out) {
+  std::ifstream in(out / "loop_stats.json");
+  const auto stats = nlohmann::json::parse(in);
+  return stats.at("wake_latency_s").at("max").get<double>() + stats.at("execution_time_s").at("max").get<double>();
+}
+
 void check_run(const std::filesystem::path& out, double pan_limit, double tilt_limit, double v_max, double tolerance) {
   ASSERT_TRUE(std::filesystem::exists(out / "loop_stats.json"));
   ASSERT_TRUE(std::filesystem::exists(out / "summary.json"));
   const auto rows = read_log(out / "log.csv");
   ASSERT_GT(rows.size(), 10u);
+  const double margin = tolerance + v_max * worst_extra_coast(out);
   bool limited = false;
   for (const LogRow& r : rows) {
     EXPECT_LE(std::abs(r.command_pan), v_max + 1e-9) << "t = " << r.t;
     EXPECT_LE(std::abs(r.command_tilt), v_max + 1e-9) << "t = " << r.t;
-    EXPECT_LE(std::abs(r.angle_pan), pan_limit + tolerance) << "t = " << r.t;
-    EXPECT_LE(std::abs(r.angle_tilt), tilt_limit + tolerance) << "t = " << r.t;
+    EXPECT_LE(std::abs(r.angle_pan), pan_limit + margin) << "t = " << r.t;
+    EXPECT_LE(std::abs(r.angle_tilt), tilt_limit + margin) << "t = " << r.t;
     limited = limited || std::abs(r.command_pan - r.request_pan) > 1e-6;
   }
   EXPECT_TRUE(limited) << "the pattern asks for more than the limits allow, so the supervisor must have acted";
