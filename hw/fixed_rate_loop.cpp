@@ -108,6 +108,7 @@ void FixedRateLoop::check_rates() const {
 void FixedRateLoop::bind_devices() {
   const model::Diagram& d = *diagram_;
   state_copies_.clear();
+  frame_copies_.clear();
   command_copies_.clear();
   std::vector<std::string> fed_by(static_cast<size_t>(d.num_exported_inputs()));
   for (const DeviceBinding& b : config_.bindings) {
@@ -116,11 +117,17 @@ void FixedRateLoop::bind_devices() {
     if (!found) throw std::invalid_argument(fmt::format("loop bindings: no device named '{}'", b.device));
   }
   auto bind_state = [&](LoopDevice* dev, const std::string& state, const std::string& input) {
-    const int s = dev->state_index(state);
+    const int f = dev->find_frame_state(state);
+    const int s = f >= 0 ? -1 : dev->state_index(state);
     const int i = d.exported_input_index(input);
-    const model::PortSpec& ss = dev->state_specs()[static_cast<size_t>(s)];
+    const model::PortSpec& ss =
+        f >= 0 ? dev->frame_state_specs()[static_cast<size_t>(f)] : dev->state_specs()[static_cast<size_t>(s)];
     const model::PortSpec& is = d.exported_input(i);
-    if (is.kind != model::PortKind::kVector || ss.size != is.size || ss.unit != is.unit) {
+    // A frame state's format may only be known once the device is configured: the kinds are
+    // checked here, the formats in check_frame_formats().
+    const bool mismatch = f >= 0 ? is.kind != model::PortKind::kFrame
+                                 : (is.kind != model::PortKind::kVector || ss.size != is.size || ss.unit != is.unit);
+    if (mismatch) {
       throw std::invalid_argument(fmt::format("device '{}' state '{}' ({}) does not match diagram input '{}' ({})",
                                               dev->name(), state, model::describe(ss), input, model::describe(is)));
     }
@@ -130,7 +137,11 @@ void FixedRateLoop::bind_devices() {
           fmt::format("diagram input '{}' is fed twice: by {} and by {}.{}", input, who, dev->name(), state));
     }
     who = dev->name() + "." + state;
-    state_copies_.push_back({dev, s, i});
+    if (f >= 0) {
+      frame_copies_.push_back({dev, f, i});
+    } else {
+      state_copies_.push_back({dev, s, i});
+    }
   };
   auto bind_command = [&](LoopDevice* dev, const std::string& command, const std::string& output) {
     const int c = dev->command_index(command);
@@ -159,9 +170,11 @@ void FixedRateLoop::bind_devices() {
       for (const auto& [state, input] : explicit_binding->states) bind_state(dev, state, input);
       for (const auto& [command, output] : explicit_binding->commands) bind_command(dev, command, output);
     } else {
-      for (const auto& spec : dev->state_specs()) {
-        for (int i = 0; i < d.num_exported_inputs(); ++i) {
-          if (d.exported_input(i).name == spec.name) bind_state(dev, spec.name, spec.name);
+      for (const auto* specs : {&dev->state_specs(), &dev->frame_state_specs()}) {
+        for (const auto& spec : *specs) {
+          for (int i = 0; i < d.num_exported_inputs(); ++i) {
+            if (d.exported_input(i).name == spec.name) bind_state(dev, spec.name, spec.name);
+          }
         }
       }
       for (const auto& spec : dev->command_specs()) {
@@ -186,13 +199,40 @@ void FixedRateLoop::bind_devices() {
   }
 }
 
+void FixedRateLoop::check_frame_formats() const {
+  const model::Diagram& d = *diagram_;
+  for (const FrameCopy& c : frame_copies_) {
+    const model::PortSpec& fs = c.device->frame_state_specs()[static_cast<size_t>(c.frame_state)];
+    const model::PortSpec& is = d.exported_input(c.exported_input);
+    if (fs.frame != is.frame) {
+      throw std::invalid_argument(fmt::format("device '{}' frame state '{}' ({}) does not match diagram input '{}' ({})",
+                                              c.device->name(), fs.name, model::describe(fs), is.name,
+                                              model::describe(is)));
+    }
+  }
+}
+
 void FixedRateLoop::configure() {
   check_rates();
   bind_devices();
+  // Names, kinds, sizes and units are bound before any device is opened; frame formats only
+  // after (a camera reports its format when opened). A format mismatch cleans up the devices
+  // this call configured, so nothing is left open.
+  std::vector<LoopDevice*> configured_here;
   for (LoopDevice* dev : devices_) {
     if (dev->state() != DeviceState::kUnconfigured) continue;
     const Status s = dev->configure();
-    if (!s.ok()) throw std::runtime_error(fmt::format("device '{}': configure failed: {}", dev->name(), s.message));
+    if (!s.ok()) {
+      for (LoopDevice* c : configured_here) c->cleanup();
+      throw std::runtime_error(fmt::format("device '{}': configure failed: {}", dev->name(), s.message));
+    }
+    configured_here.push_back(dev);
+  }
+  try {
+    check_frame_formats();
+  } catch (...) {
+    for (LoopDevice* c : configured_here) c->cleanup();
+    throw;
   }
   const model::Diagram& d = *diagram_;
   ctx_ = std::make_unique<model::DiagramContext>(d.create_context());
@@ -329,6 +369,8 @@ LoopResult FixedRateLoop::run(long long max_slots) {
     for (size_t i = 0; ok && i < devices_.size(); ++i) ok = handle_status(devices_[i]->read(t, period), i, fault);
     if (!ok) break;
     for (const StateCopy& c : state_copies_) ctx_->exported_input(c.exported_input).vector = c.device->state_value(c.state);
+    // A header assignment: a reference-count increment, no pixel copy, no allocation.
+    for (const FrameCopy& c : frame_copies_) ctx_->exported_input(c.exported_input).frame = c.device->frame_state_value(c.frame_state);
 
     step_diagram(k, t);
 

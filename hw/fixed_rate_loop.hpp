@@ -5,7 +5,8 @@
 //
 //   sleep_until(D_k); w = now()
 //   stop flag set?  -> stop (kStopRequested);   watchdog tripped? -> safe stop (kWatchdog)
-//   read:   every device read(t_k, T); copy its bound states into the exported inputs
+//   read:   every device read(t_k, T); copy its bound states (vectors; frames as headers) into
+//           the exported inputs
 //   update: the sampled blocks due at t_k (model::SampleSchedule, the Simulator's rule) are
 //           evaluated and updated with Diagram::set_due/sample at the NOMINAL t_k; exported
 //           outputs are evaluated (held outputs of sampled blocks, fresh stateless ones)
@@ -31,6 +32,12 @@
 // diagram output of the same name, where one exists. Every exported input must be fed by
 // exactly one device state and every device command by one exported output; sizes and units
 // must match. Errors throw std::invalid_argument naming device, port and diagram port.
+// Frame states (LoopDevice::frame_state_specs) bind the same way, by name or by bindings, to
+// exported *frame* inputs; their formats (rows, cols, OpenCV type) are checked after the
+// devices are configured (a camera knows its format once opened), with an error naming
+// device, frame state and diagram input, after which the devices configured are cleaned up.
+// Each cycle a frame state is handed to the diagram as a cv::Mat header assignment (a
+// reference-count increment; no pixel copy, no allocation).
 //
 // Real-time path (run): no exceptions, no allocation (buffers, masks, histograms and guard
 // messages are allocated in configure). Blocks' output()/update() must keep that promise too.
@@ -113,9 +120,10 @@ class FixedRateLoop {
   void set_observer(CycleObserver* observer) { observer_ = observer; }
 
   /// Validates the diagram's rates, binds devices to exported ports, configures unconfigured
-  /// devices, creates the context and binds the filters.
-  /// @throws std::invalid_argument (binding, rates) or std::runtime_error (a device refused,
-  /// naming it and its message).
+  /// devices, checks the bound frame formats, creates the context and binds the filters.
+  /// @throws std::invalid_argument (binding, rates, frame formats) or std::runtime_error (a
+  /// device refused, naming it and its message); on either, the devices this call configured
+  /// are cleaned up again.
   void configure();
   /// Activates every inactive device. @throws std::runtime_error naming the device that
   /// refused (the devices already activated are deactivated again).
@@ -147,6 +155,11 @@ class FixedRateLoop {
     int state;
     int exported_input;
   };
+  struct FrameCopy {
+    LoopDevice* device;
+    int frame_state;
+    int exported_input;
+  };
   struct CommandCopy {
     LoopDevice* device;
     int command;
@@ -162,6 +175,7 @@ class FixedRateLoop {
 
   void bind_devices();
   void check_rates() const;
+  void check_frame_formats() const;
   bool handle_status(Status s, size_t device_index, Fault& fault) noexcept;
   void step_diagram(long long slot, double t) noexcept;
   void safe_stop(const Fault& fault) noexcept;
@@ -183,6 +197,7 @@ class FixedRateLoop {
   model::SampleSchedule schedule_;
   std::vector<char> due_, export_mask_;
   std::vector<StateCopy> state_copies_;
+  std::vector<FrameCopy> frame_copies_;
   std::vector<CommandCopy> command_copies_;
   std::vector<int> consecutive_errors_;
   std::vector<char> error_this_cycle_;

@@ -29,13 +29,32 @@ void validate(const model::PortSpec& spec, const std::vector<model::PortSpec>& e
     if (s.name == spec.name) throw std::invalid_argument(fmt::format("device '{}': {} '{}' declared twice", device, what, spec.name));
   }
 }
+
+bool named(const std::vector<model::PortSpec>& specs, const std::string& name) {
+  for (const auto& s : specs) {
+    if (s.name == name) return true;
+  }
+  return false;
+}
 }  // namespace
 
 int LoopDevice::state_index(const std::string& n) const { return find(state_specs_, n, name(), "state"); }
 int LoopDevice::command_index(const std::string& n) const { return find(command_specs_, n, name(), "command"); }
 
+int LoopDevice::find_frame_state(const std::string& n) const {
+  for (size_t i = 0; i < frame_specs_.size(); ++i) {
+    if (frame_specs_[i].name == n) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool LoopDevice::has_state(const std::string& n) const { return named(state_specs_, n); }
+
 int LoopDevice::declare_state(model::PortSpec spec) {
   validate(spec, state_specs_, name(), "state");
+  if (named(frame_specs_, spec.name)) {
+    throw std::invalid_argument(fmt::format("device '{}': state '{}' is already a frame state", name(), spec.name));
+  }
   states_.push_back(Eigen::VectorXd::Zero(spec.size));
   state_specs_.push_back(std::move(spec));
   return static_cast<int>(state_specs_.size()) - 1;
@@ -46,6 +65,21 @@ int LoopDevice::declare_command(model::PortSpec spec) {
   commands_.push_back(Eigen::VectorXd::Zero(spec.size));
   command_specs_.push_back(std::move(spec));
   return static_cast<int>(command_specs_.size()) - 1;
+}
+
+int LoopDevice::declare_frame_state(model::PortSpec spec) {
+  const model::FrameFormat& f = spec.frame;
+  if (spec.kind != model::PortKind::kFrame || spec.name.empty() || f.rows < 0 || f.cols < 0 || (f.rows == 0) != (f.cols == 0)) {
+    throw std::invalid_argument(fmt::format(
+        "device '{}': frame state '{}' must be a named frame port (rows, cols both > 0, or both 0 until configure)",
+        name(), spec.name));
+  }
+  if (named(frame_specs_, spec.name) || named(state_specs_, spec.name)) {
+    throw std::invalid_argument(fmt::format("device '{}': state '{}' declared twice", name(), spec.name));
+  }
+  frames_.emplace_back();
+  frame_specs_.push_back(std::move(spec));
+  return static_cast<int>(frame_specs_.size()) - 1;
 }
 
 }  // namespace saccade::hw

@@ -9,6 +9,17 @@
 // runs and exported outputs into command buffers before write(). So a system's assembly swaps
 // only its boundary: the same diagram runs on a SimulatedMotorDevice or on a real driver.
 //
+// Frame states (cameras) are a second, separate list: declared with a frame PortSpec
+// (PortSpec::image), each buffer is a cv::Mat *header* that read() points at the pixels the
+// device owns (a FrameSource's newest-frame slot), so handing a frame to the diagram is a
+// header assignment (a reference-count increment), never a pixel copy or an allocation. The
+// pixels stay valid until the device's next read() that hands out a newer frame. Frame states
+// are kept out of state_specs(), so everything that reads vector states (CommandGuard, safety
+// supervisor, run logs) is unchanged; state and frame-state names share one namespace. A
+// device that learns its image format only when it opens the camera declares the frame state
+// with an empty format (0 x 0) and sets it in on_configure() (set_frame_format); the loop
+// checks formats against the diagram after configuring the devices.
+//
 // Real-time contract: read() and write() are called on the loop thread only, in state
 // kActive, with the nominal instant t_k = k T (s) and the nominal period T (s); they must not
 // throw, allocate or block unboundedly. They return Status::error for a transient failure
@@ -19,6 +30,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
 
 #include <string>
 #include <vector>
@@ -36,6 +48,16 @@ class LoopDevice : public Device {
   [[nodiscard]] int state_index(const std::string& name) const;
   /// Index of the command named `name`. @throws std::invalid_argument naming device and command.
   [[nodiscard]] int command_index(const std::string& name) const;
+  /// Frame states (PortKind::kFrame specs), in declaration order.
+  [[nodiscard]] const std::vector<model::PortSpec>& frame_state_specs() const { return frame_specs_; }
+  /// Index of the frame state named `name`, or -1 if there is none (no throw: binding looks up
+  /// a name in both lists).
+  [[nodiscard]] int find_frame_state(const std::string& name) const;
+  /// Whether a vector state named `name` exists.
+  [[nodiscard]] bool has_state(const std::string& name) const;
+  /// Frame state buffer i (a header onto the device's pixels, written by read(); empty before
+  /// the first frame).
+  [[nodiscard]] const cv::Mat& frame_state_value(int i) const { return frames_[static_cast<size_t>(i)]; }
 
   /// State buffer i (written by read()).
   [[nodiscard]] const Eigen::VectorXd& state_value(int i) const { return states_[static_cast<size_t>(i)]; }
@@ -60,10 +82,19 @@ class LoopDevice : public Device {
   /// Declares a command with a zeroed buffer; returns its index. @throws std::invalid_argument.
   int declare_command(model::PortSpec spec);
   [[nodiscard]] Eigen::VectorXd& mutable_state_value(int i) { return states_[static_cast<size_t>(i)]; }
+  /// Declares a frame state (spec.kind == kFrame; a 0 x 0 format means "set at configure");
+  /// returns its index. @throws std::invalid_argument naming device and state for a vector
+  /// spec, a negative size, an empty name or a name already used by a state or frame state.
+  int declare_frame_state(model::PortSpec spec);
+  /// Sets frame state i's format (from on_configure(), once the device knows it).
+  void set_frame_format(int i, model::FrameFormat format) { frame_specs_[static_cast<size_t>(i)].frame = format; }
+  /// Frame state buffer i; read() assigns a header to it (`= frame.image`: no allocation).
+  [[nodiscard]] cv::Mat& mutable_frame_state_value(int i) { return frames_[static_cast<size_t>(i)]; }
 
  private:
-  std::vector<model::PortSpec> state_specs_, command_specs_;
+  std::vector<model::PortSpec> state_specs_, command_specs_, frame_specs_;
   std::vector<Eigen::VectorXd> states_, commands_;
+  std::vector<cv::Mat> frames_;
 };
 
 }  // namespace saccade::hw
