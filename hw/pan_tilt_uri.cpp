@@ -8,7 +8,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "hw/devsim/devsim_pan_tilt.hpp"
+#include "hw/devsim/dynamixel_simulator.hpp"
+#include "hw/devsim/ptu_simulator.hpp"
 #include "hw/dynamixel/dynamixel_pan_tilt.hpp"
+#include "hw/dynamixel/x_series.hpp"
+#include "hw/sim/devsim_angles.hpp"
 #include "hw/ptu/ptu_device.hpp"
 #include "hw/transport/serial_transport.hpp"
 #include "hw/transport/tcp_transport.hpp"
@@ -33,13 +38,70 @@ PanTiltMode to_mode(std::string_view uri, const std::string& v) {
   bad(uri, "'mode' must be velocity or position, got '" + v + "'");
 }
 
+// The driver on the simulator's pty; its URI errors are reported against the devsim URI.
+std::unique_ptr<PanTiltDevice> inner_driver(std::string_view uri, const std::string& driver_uri, std::string_view name,
+                                            const std::optional<PanTiltLimits>& host_limits) {
+  try {
+    return make_pan_tilt(driver_uri, name, host_limits);
+  } catch (const std::invalid_argument& e) {
+    bad(uri, std::string("driver on the simulator's pty: ") + e.what());
+  }
+}
+
+// devsim+<scheme>:?<query>: the simulator on a pty and the <scheme>: driver on its slave.
+std::unique_ptr<PanTiltDevice> make_devsim(std::string_view uri, const std::string& inner, std::string_view rest,
+                                           std::string_view name, const std::optional<PanTiltLimits>& host_limits) {
+  std::string_view query;
+  if (const auto qm = rest.find('?'); qm != std::string_view::npos) {
+    query = rest.substr(qm + 1);
+    rest = rest.substr(0, qm);
+  }
+  if (!rest.empty()) bad(uri, "a devsim+ URI takes no device path (the simulator's pty is used)");
+  std::string suffix;  // built by append: GCC 12 warns falsely (-Wrestrict) on "?" + string
+  if (!query.empty()) suffix.append("?").append(query);
+  if (inner == "dynamixel") {
+    devsim::DynamixelSimConfig c;
+    // The driver parses and range-checks 'ids'; the simulator needs the same two IDs.
+    std::uint8_t pan_id = 1, tilt_id = 2;
+    for (std::string_view q = query; !q.empty();) {
+      const auto amp = q.find('&');
+      const std::string_view kv = q.substr(0, amp);
+      if (kv.substr(0, 4) == "ids=") {
+        const std::string_view ids = kv.substr(4);
+        const auto comma = ids.find(',');
+        if (comma == std::string_view::npos) bad(uri, "'ids' must be 'pan,tilt', got '" + std::string(ids) + "'");
+        const long p = to_long(uri, "ids", ids.substr(0, comma)), t = to_long(uri, "ids", ids.substr(comma + 1));
+        if (p < 0 || p > 252 || t < 0 || t > 252) bad(uri, "'ids' must be 0..252");
+        pan_id = static_cast<std::uint8_t>(p);
+        tilt_id = static_cast<std::uint8_t>(t);
+      }
+      q = amp == std::string_view::npos ? std::string_view{} : q.substr(amp + 1);
+    }
+    c.ids = {pan_id, tilt_id};
+    c.initial_positions = {dynamixel::xseries::kCenterCount, dynamixel::xseries::kCenterCount};
+    auto simulator = std::make_shared<devsim::DynamixelSimulator>(c);
+    auto driver = inner_driver(uri, "dynamixel:" + simulator->port() + suffix, name, host_limits);
+    auto angles = std::make_shared<sim::DynamixelSimAngles>(simulator, pan_id, tilt_id, dynamixel::xseries::kCenterCount);
+    return std::make_unique<devsim::DevsimPanTilt>(std::move(simulator), std::move(driver), std::move(angles));
+  }
+  if (inner == "ptu") {
+    const devsim::PtuSimConfig c;
+    auto simulator = std::make_shared<devsim::PtuSimulator>(c);
+    auto driver = inner_driver(uri, "ptu:" + simulator->port() + suffix, name, host_limits);
+    auto angles = std::make_shared<sim::PtuSimAngles>(simulator, c.pan_resolution, c.tilt_resolution);
+    return std::make_unique<devsim::DevsimPanTilt>(std::move(simulator), std::move(driver), std::move(angles));
+  }
+  bad(uri, "unknown scheme 'devsim+" + inner + "' (devsim+dynamixel:, devsim+ptu:)");
+}
+
 }  // namespace
 
 std::unique_ptr<PanTiltDevice> make_pan_tilt(std::string_view uri, std::string_view name,
                                              const std::optional<PanTiltLimits>& host_limits) {
   const auto colon = uri.find(':');
-  if (colon == std::string_view::npos) bad(uri, "missing scheme (ptu:, ptu+tcp:, dynamixel:)");
+  if (colon == std::string_view::npos) bad(uri, "missing scheme (ptu:, ptu+tcp:, dynamixel:, devsim+dynamixel:, devsim+ptu:)");
   const std::string scheme(uri.substr(0, colon));
+  if (scheme.rfind("devsim+", 0) == 0) return make_devsim(uri, scheme.substr(7), uri.substr(colon + 1), name, host_limits);
   std::string_view rest = uri.substr(colon + 1);
   std::map<std::string, std::string> q;
   if (const auto qm = rest.find('?'); qm != std::string_view::npos) {
@@ -116,7 +178,7 @@ std::unique_ptr<PanTiltDevice> make_pan_tilt(std::string_view uri, std::string_v
         SerialConfig{std::string(rest), baud.empty() ? 57600u : static_cast<std::uint32_t>(to_long(uri, "baud", baud)), false});
     dev = std::make_unique<dynamixel::DynamixelPanTilt>(std::move(t), c);
   } else {
-    bad(uri, "unknown scheme '" + scheme + "' (ptu:, ptu+tcp:, dynamixel:)");
+    bad(uri, "unknown scheme '" + scheme + "' (ptu:, ptu+tcp:, dynamixel:, devsim+dynamixel:, devsim+ptu:)");
   }
   return dev;
 }

@@ -10,6 +10,7 @@
 #include "hw/camera/aravis_source.hpp"
 #include "hw/camera/file_source.hpp"
 #include "hw/camera/v4l2_source.hpp"
+#include "hw/sim/sim_frame_source.hpp"
 
 namespace saccade::hw::camera {
 namespace {
@@ -83,7 +84,7 @@ CameraUriConfig parse_camera_uri(std::string_view uri) {
   const auto colon = uri.find(':');
   const auto qm = uri.find('?');
   if (colon == std::string_view::npos || (qm != std::string_view::npos && qm < colon))
-    throw std::invalid_argument("camera URI '" + std::string(uri) + "': missing scheme (v4l2:, aravis:, file:, images:)");
+    throw std::invalid_argument("camera URI '" + std::string(uri) + "': missing scheme (v4l2:, aravis:, file:, images:, sim:)");
   const std::string scheme(uri.substr(0, colon));
   const std::string_view target = uri.substr(colon + 1, qm == std::string_view::npos ? std::string_view::npos : qm - colon - 1);
   Query q(uri, qm == std::string_view::npos ? std::string_view{} : uri.substr(qm + 1));
@@ -143,11 +144,22 @@ CameraUriConfig parse_camera_uri(std::string_view uri) {
     if (c.lookahead < 1) q.bad("'lookahead' must be >= 1");
     return c;
   }
-  q.bad("unknown scheme '" + scheme + "' (v4l2:, aravis:, file:, images:)");
+  if (scheme == "sim") {
+    q.finish();
+    return SimSourceConfig{std::string(target)};
+  }
+  q.bad("unknown scheme '" + scheme + "' (v4l2:, aravis:, file:, images:, sim:)");
 }
 
-std::unique_ptr<FrameSource> make_frame_source(std::string_view uri, const TimeSource& clock, std::string_view name) {
+std::unique_ptr<FrameSource> make_frame_source(std::string_view uri, const TimeSource& clock, std::string_view name,
+                                               std::shared_ptr<const sim::SimulatedWorld> world) {
   const CameraUriConfig config = parse_camera_uri(uri);
+  if (const auto* s = std::get_if<SimSourceConfig>(&config)) {
+    if (!world) {
+      throw std::invalid_argument("camera URI '" + std::string(uri) + "': sim: cameras need a simulated world (a `world:` section)");
+    }
+    return std::make_unique<sim::SimFrameSource>(std::string(name), std::move(world), s->camera, clock);
+  }
   if (const auto* v = std::get_if<V4l2Config>(&config)) return std::make_unique<V4l2Source>(std::string(name), *v, clock);
   if (const auto* a = std::get_if<AravisConfig>(&config)) return std::make_unique<AravisSource>(std::string(name), *a, clock);
   return std::make_unique<FileSource>(std::string(name), std::get<FileSourceConfig>(config), clock);

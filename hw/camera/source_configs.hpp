@@ -51,4 +51,10 @@ struct FileSourceConfig {
   int lookahead = 4;      ///< decoded frames buffered ahead of the reader (>= 1)
 };
 
+/// A camera of the simulated world rendered live (`sim:cam1`; hw/sim/sim_frame_source.hpp).
+/// Frame rate, exposure and sensor are the world's camera settings (its `world:` config).
+struct SimSourceConfig {
+  std::string camera;     ///< the camera's name in the SimulatedWorld
+};
+
 }  // namespace saccade::hw::camera

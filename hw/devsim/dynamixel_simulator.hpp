@@ -23,7 +23,7 @@ struct DynamixelSimConfig {
   std::vector<std::int32_t> initial_positions{2048, 2048};  ///< counts, per entry of `ids`
 };
 
-/// The simulator. Getters are thread-safe.
+/// The simulator (its thread starts at construction). Getters are thread-safe.
 class DynamixelSimulator final : public PtySimulator {
  public:
   explicit DynamixelSimulator(DynamixelSimConfig config = {});

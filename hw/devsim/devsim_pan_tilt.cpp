@@ -1,0 +1,42 @@
+// Forwarding only; the driver's own state machine is the one that matters, and this wrapper's
+// mirrors it because every transition forwards the driver's Status.
+#include "hw/devsim/devsim_pan_tilt.hpp"
+
+#include <stdexcept>
+
+namespace saccade::hw::devsim {
+
+DevsimPanTilt::DevsimPanTilt(std::shared_ptr<PtySimulator> simulator, std::unique_ptr<PanTiltDevice> driver,
+                             std::shared_ptr<const sim::PanTiltAngleProvider> true_angles)
+    : PanTiltDevice(driver ? driver->name() : std::string("devsim")),
+      simulator_(std::move(simulator)),
+      driver_(std::move(driver)),
+      true_angles_(std::move(true_angles)) {
+  if (!simulator_ || !driver_ || !true_angles_) throw std::invalid_argument("devsim pan-tilt: null simulator, driver or angles");
+}
+
+DevsimPanTilt::~DevsimPanTilt() {
+  // The driver halts and closes the port while the simulator still answers.
+  driver_.reset();
+  simulator_->stop();
+}
+
+Status DevsimPanTilt::on_configure() {
+  if (driver_->state() == DeviceState::kFault) (void)driver_->reset();
+  return driver_->configure();
+}
+
+Status DevsimPanTilt::on_reset() {
+  switch (driver_->state()) {
+    case DeviceState::kActive:
+      (void)driver_->halt();
+      (void)driver_->deactivate();
+      break;
+    default: break;
+  }
+  if (driver_->state() == DeviceState::kInactive) (void)driver_->cleanup();
+  if (driver_->state() == DeviceState::kFault) return driver_->reset();
+  return Status::success();
+}
+
+}  // namespace saccade::hw::devsim

@@ -1,0 +1,56 @@
+// A pan-tilt unit that is a device simulator on a pseudo-terminal driven by the REAL driver
+// (URI forms `devsim+dynamixel:?ids=1,2` and `devsim+ptu:`, hw/pan_tilt_uri.hpp): the
+// simulator (PtySimulator) runs on the master side, the normal DynamixelPanTilt / PtuDevice
+// talks to the slave side through SerialTransport, and this class forwards every call to the
+// driver. So `saccade run` against simulated hardware exercises the whole driver path
+// (termios, codecs, timeouts, watchdog settings), while a simulated camera can look where the
+// simulated unit really is (true_angles(): the motion model, not the driver's read-back).
+// The simulator starts at construction and stops at destruction (after the driver is closed).
+#pragma once
+
+#include <memory>
+
+#include "hw/devsim/pty_simulator.hpp"
+#include "hw/pan_tilt_device.hpp"
+#include "hw/sim/pan_tilt_angle_provider.hpp"
+
+namespace saccade::hw::devsim {
+
+class DevsimPanTilt final : public PanTiltDevice {
+ public:
+  /// @param simulator    running simulator (simulators start at construction) whose port() the driver opens
+  /// @param driver       unconfigured driver on simulator->port()
+  /// @param true_angles  the simulator's motion model as angles (hw/sim/devsim_angles.hpp)
+  /// @throws std::invalid_argument if any is null.
+  DevsimPanTilt(std::shared_ptr<PtySimulator> simulator, std::unique_ptr<PanTiltDevice> driver,
+                std::shared_ptr<const sim::PanTiltAngleProvider> true_angles);
+  ~DevsimPanTilt() override;
+
+  Status halt() override { return driver_->halt(); }
+  [[nodiscard]] PanTiltLimits limits() const override { return driver_->limits(); }
+  [[nodiscard]] PanTiltMode mode() const override { return driver_->mode(); }
+
+  [[nodiscard]] PtySimulator& simulator() { return *simulator_; }
+  [[nodiscard]] PanTiltDevice& driver() { return *driver_; }
+  /// The simulator's true angles (thread-safe), for a SimulatedWorld's camera head.
+  [[nodiscard]] const std::shared_ptr<const sim::PanTiltAngleProvider>& true_angles() const { return true_angles_; }
+
+ protected:
+  Status on_configure() override;
+  Status on_activate() override { return driver_->activate(); }
+  Status on_deactivate() override { return driver_->deactivate(); }
+  Status on_cleanup() override { return driver_->cleanup(); }
+  Status on_reset() override;
+  Status on_read(PanTiltState& out) override { return driver_->read(out); }
+  Status on_write_velocity(double pan_rate, double tilt_rate) override {
+    return driver_->write_velocity(pan_rate, tilt_rate);
+  }
+  Status on_write_position(double pan, double tilt) override { return driver_->write_position(pan, tilt); }
+
+ private:
+  std::shared_ptr<PtySimulator> simulator_;
+  std::unique_ptr<PanTiltDevice> driver_;
+  std::shared_ptr<const sim::PanTiltAngleProvider> true_angles_;
+};
+
+}  // namespace saccade::hw::devsim

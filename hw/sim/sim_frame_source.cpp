@@ -1,0 +1,136 @@
+// The render thread owns the back slot of the triple buffer and the render block's inputs;
+// the real-time reader touches only the front slot (NewestFrameBuffer's contract).
+#include "hw/sim/sim_frame_source.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <stdexcept>
+
+namespace saccade::hw::sim {
+
+SimFrameSource::SimFrameSource(std::string name, std::shared_ptr<const SimulatedWorld> world, std::string camera,
+                               const TimeSource& clock)
+    : FrameSource(std::move(name)), world_(std::move(world)), camera_(std::move(camera)), clock_(clock) {
+  if (!world_) throw std::invalid_argument("sim:" + camera_ + ": no simulated world (a run needs a `world:` section)");
+  if (camera_.empty()) throw std::invalid_argument("sim: camera name is empty");
+}
+
+SimFrameSource::~SimFrameSource() { stop_thread(); }
+
+Status SimFrameSource::fail(std::string message) {
+  error_ = "sim:" + camera_ + ": " + std::move(message);
+  return Status::error(error_);
+}
+
+Status SimFrameSource::on_configure() {
+  cam_ = world_->find(camera_);
+  if (!cam_) return fail(fmt::format("no camera '{}' in the simulated world (has: {})", camera_, world_->camera_names()));
+  block_.emplace(world_->renderer(), cam_->head, cam_->render);
+  const model::PortSpec& out = block_->output_ports()[model::scene::CameraRenderBlock::kFrameOutput];
+  settings_.width = out.frame.cols;
+  settings_.height = out.frame.rows;
+  settings_.cv_type = out.frame.type;
+  settings_.fps = 1.0 / cam_->render.frame_period;
+  settings_.fourcc = "sim";
+  settings_.buffers = 3;
+  settings_.exposure_s = cam_->render.exposure;
+  frames_.allocate(settings_.height, settings_.width, settings_.cv_type);
+  return Status::success();
+}
+
+Nanoseconds SimFrameSource::due_time(std::uint64_t n) const {
+  return t0_ + Nanoseconds{std::llround(static_cast<long double>(n) * 1e9L / static_cast<long double>(settings_.fps))};
+}
+
+Status SimFrameSource::on_activate() {
+  t0_ = clock_.now();
+  rendered_ = 0;
+  last_sequence_ = -1;
+  failed_ = false;
+  running_ = true;
+  thread_ = std::thread([this] { render_loop(); });
+  return Status::success();
+}
+
+void SimFrameSource::render_loop() {
+  using model::scene::CameraRenderBlock;
+  // The block's inputs: angles and rates at the render instant. Allocated once, here.
+  model::PortValue angles{Eigen::VectorXd::Zero(2), {}}, rates{Eigen::VectorXd::Zero(2), {}};
+  const model::PortValue* inputs[2] = {&angles, &rates};
+  const model::InputPorts u(std::span<const model::PortValue* const>(inputs, 2));
+  model::PortValue output;
+  const model::BlockState x;
+  std::uint64_t next = 0;
+  try {
+    while (running_.load(std::memory_order_relaxed)) {
+      const Nanoseconds now = clock_.now();
+      const Nanoseconds due = due_time(next);
+      if (now < due) {
+        const auto wait = std::min<Nanoseconds>(due - now, kMaxPoll);
+        std::this_thread::sleep_for(wait);
+        continue;
+      }
+      // n* = the newest due frame: floor((now - t0) fps), corrected for the rounding of due_time().
+      auto n = static_cast<std::uint64_t>(static_cast<long double>((now - t0_).count()) *
+                                          static_cast<long double>(settings_.fps) / 1e9L);
+      while (due_time(n + 1) <= now) ++n;
+      while (n > next && due_time(n) > now) --n;
+      n = std::max(n, next);
+      const Nanoseconds t_n = due_time(n);
+      const PlatformAngles a = cam_->platform->angles();
+      angles.vector << a.pan, a.tilt;
+      rates.vector << a.pan_rate, a.tilt_rate;
+      camera::Frame& f = frames_.back();
+      output.frame = f.image;  // render into the slot (same size and type: no reallocation)
+      model::OutputPorts y(std::span<model::PortValue>(&output, 1));
+      block_->output(world_->scene_time(t_n), x, u, y);
+      if (output.frame.data != f.image.data) output.frame.copyTo(f.image);
+      f.time = t_n;
+      f.device_time = t_n - t0_;
+      f.sequence = n;
+      f.device_frame_id = n;
+      frames_.publish();
+      next = n + 1;
+      last_sequence_.store(static_cast<long long>(n));
+      rendered_.fetch_add(1);
+    }
+  } catch (const std::exception& e) {
+    render_error_ = "sim:" + camera_ + ": render failed: " + e.what();
+    failed_.store(true, std::memory_order_release);
+  }
+}
+
+void SimFrameSource::stop_thread() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+Status SimFrameSource::on_read(camera::Frame& out) {
+  if (!frames_.take()) {
+    if (failed_.load(std::memory_order_acquire)) return Status::deactivate(render_error_);
+    return Status::error(camera::kNoNewFrame);
+  }
+  camera::hand_out(frames_.front(), out);
+  return Status::success();
+}
+
+Status SimFrameSource::on_deactivate() {
+  stop_thread();
+  return Status::success();
+}
+
+Status SimFrameSource::on_cleanup() {
+  block_.reset();
+  return Status::success();
+}
+
+Status SimFrameSource::on_reset() {
+  stop_thread();
+  block_.reset();
+  return Status::success();
+}
+
+}  // namespace saccade::hw::sim

@@ -1,0 +1,79 @@
+// A simulated camera as a FrameSource (URI `sim:cam1`): renders one camera of a
+// SimulatedWorld with the scene renderer (model/scene) on its own thread, at the camera's
+// frame rate paced by the injected clock, and hands out only the newest frame (the contract
+// of the V4L2 grab thread: a lock-free triple buffer, older frames dropped).
+//
+// Pacing: activate() takes t0 = clock.now(); frame n is due at t_n = t0 + n / fps (computed
+// from n, never accumulated). The render thread waits (in wall time, polling the clock at most
+// every kMaxPoll, so a FakeClock that jumps is seen) until frame `next` is due, then renders
+// the NEWEST due frame n* = max{n : t_n <= now} (frames it is too slow for are skipped, as a
+// live camera drops them: a gap in Frame::sequence). Frame n* shows the exposure that ends at
+// t_n*: the scene at scene time world.scene_time(t_n*), the platform at the angles and rates
+// the world's provider reports when the render starts (pose extrapolated over the exposure at
+// those rates: model/scene/camera_render_block.hpp). Stamps: Frame::time = t_n* (the render
+// instant, on the loop clock), device_time = t_n* - t0, sequence = device_frame_id = n*.
+// Pixels and noise are exactly CameraRenderBlock's for the same inputs (it does the render).
+// A render that throws stops the thread; read() then returns kDeactivate naming the camera.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "hw/camera/frame_source.hpp"
+#include "hw/camera/newest_frame_buffer.hpp"
+#include "hw/sim/simulated_world.hpp"
+
+namespace saccade::hw::sim {
+
+class SimFrameSource final : public camera::FrameSource {
+ public:
+  /// Longest wall-clock sleep between two looks at the clock.
+  static constexpr std::chrono::microseconds kMaxPoll{500};
+
+  /// @param camera  name of the camera in `world`
+  /// @throws std::invalid_argument for a null world or an empty camera name.
+  SimFrameSource(std::string name, std::shared_ptr<const SimulatedWorld> world, std::string camera, const TimeSource& clock);
+  ~SimFrameSource() override;
+
+  /// Due time of frame n, t0 + n / fps (valid after activate()).
+  [[nodiscard]] Nanoseconds due_time(std::uint64_t n) const;
+  /// Frames rendered since activate() (any thread; for tests and diagnostics).
+  [[nodiscard]] std::uint64_t frames_rendered() const { return rendered_.load(); }
+  /// Sequence number of the last frame rendered, or -1 (any thread).
+  [[nodiscard]] long long last_sequence() const { return last_sequence_.load(); }
+  [[nodiscard]] const std::string& camera() const { return camera_; }
+
+ protected:
+  Status on_configure() override;
+  Status on_activate() override;
+  Status on_deactivate() override;
+  Status on_cleanup() override;
+  Status on_reset() override;
+  Status on_read(camera::Frame& out) override;
+
+ private:
+  void render_loop();
+  void stop_thread();
+  Status fail(std::string message);
+
+  std::shared_ptr<const SimulatedWorld> world_;
+  std::string camera_;
+  const TimeSource& clock_;
+  const SimCamera* cam_ = nullptr;
+  std::optional<model::scene::CameraRenderBlock> block_;
+  camera::NewestFrameBuffer frames_;
+  Nanoseconds t0_{0};
+  std::atomic<bool> running_{false};
+  std::atomic<bool> failed_{false};
+  std::atomic<std::uint64_t> rendered_{0};
+  std::atomic<long long> last_sequence_{-1};
+  std::thread thread_;
+  std::string error_, render_error_;
+};
+
+}  // namespace saccade::hw::sim

@@ -1,0 +1,63 @@
+// The simulated world that `sim:` cameras render: the scene (targets on their trajectories,
+// the background) evaluated at clock time, and the cameras, each on a camera head whose
+// platform angles come from a PanTiltAngleProvider (e.g. a devsim servo's motion model).
+// Shared by every simulated camera of a run (and their render threads): immutable after
+// construction except the epoch, which is atomic; the providers are thread-safe by contract.
+//
+// Time: the scene's trajectories are evaluated at scene time s = (t - epoch) [s] for a clock
+// time t [ns] (the TimeSource the cameras stamp frames with, i.e. the loop's clock); a run
+// sets the epoch when it starts, so its trajectories start at s = 0.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hw/clock.hpp"
+#include "hw/sim/pan_tilt_angle_provider.hpp"
+#include "model/optics/camera_head.hpp"
+#include "model/scene/camera_render_block.hpp"
+#include "model/scene/renderer.hpp"
+
+namespace saccade::hw::sim {
+
+/// One simulated camera: camera `render.camera_number` of `head`, whose platform is `platform`.
+/// `render` carries the frame period (1 / fps), exposure, sensor, pixel pitch and noise stream
+/// exactly as for model::scene::CameraRenderBlock (its `offset` is unused: frames are paced
+/// from the source's activation).
+struct SimCamera {
+  std::string name;  ///< e.g. "cam1" (Zhao et al.), "left" (Oike et al.)
+  std::shared_ptr<const model::optics::CameraHead> head;
+  model::scene::CameraRenderSettings render;
+  std::shared_ptr<const PanTiltAngleProvider> platform;
+};
+
+class SimulatedWorld {
+ public:
+  /// @throws std::invalid_argument naming the camera for a null renderer/head/platform, an
+  /// empty or repeated name, or settings CameraRenderBlock rejects.
+  SimulatedWorld(std::shared_ptr<const model::scene::SceneRenderer> renderer, std::vector<SimCamera> cameras,
+                 Nanoseconds epoch = Nanoseconds{0});
+
+  /// The camera named `name`, or nullptr.
+  [[nodiscard]] const SimCamera* find(std::string_view name) const;
+  [[nodiscard]] const std::vector<SimCamera>& cameras() const { return cameras_; }
+  /// Comma-separated camera names (for error messages).
+  [[nodiscard]] std::string camera_names() const;
+  [[nodiscard]] const std::shared_ptr<const model::scene::SceneRenderer>& renderer() const { return renderer_; }
+
+  /// Scene time of clock time t: (t - epoch) in s.
+  [[nodiscard]] double scene_time(Nanoseconds t) const { return to_seconds(t - Nanoseconds{epoch_.load()}); }
+  [[nodiscard]] Nanoseconds epoch() const { return Nanoseconds{epoch_.load()}; }
+  /// Moves the scene's time origin (any thread).
+  void set_epoch(Nanoseconds epoch) const { epoch_.store(epoch.count()); }
+
+ private:
+  std::shared_ptr<const model::scene::SceneRenderer> renderer_;
+  std::vector<SimCamera> cameras_;
+  mutable std::atomic<long long> epoch_;
+};
+
+}  // namespace saccade::hw::sim

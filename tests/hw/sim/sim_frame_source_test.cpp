@@ -1,0 +1,216 @@
+// The `sim:` frame source on a FakeClock: a still platform renders a bright sphere where the
+// pinhole model puts it (by hand: p_C = R_y(pan)^T p_W, u = fx x/z + cx, v = fy y/z + cy);
+// the frame follows a devsim Dynamixel servo moved through the real driver (devsim+dynamixel);
+// frames are paced by the clock with newest-frame semantics and stamped t0 + n / fps; a
+// missing camera is named; start/stop joins the render thread (run under ASan by the lead).
+#include "hw/sim/sim_frame_source.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "hw/camera/camera_set_device.hpp"
+#include "hw/camera/camera_uri.hpp"
+#include "hw/devsim/devsim_pan_tilt.hpp"
+#include "hw/pan_tilt_uri.hpp"
+
+namespace saccade::hw::sim {
+namespace {
+
+using namespace std::chrono_literals;
+namespace scene = model::scene;
+namespace optics = model::optics;
+
+constexpr int kWidth = 160, kHeight = 120;
+constexpr double kFx = 200.0, kCx = 80.0, kCy = 60.0;
+constexpr double kPitch = 1e-5;          // m; f = fx * pitch = 2 mm
+constexpr double kFps = 100.0;
+const Eigen::Vector3d kTarget(0.1, 0.05, 1.0);  // m, in W
+
+std::shared_ptr<const scene::SceneRenderer> sphere_renderer() {
+  auto sc = std::make_shared<scene::Scene>();
+  // A white, self-lit sphere of radius 2 cm standing still on a black background.
+  sc->targets.push_back({scene::EllipsoidTarget({0.02, 0.02, 0.02}, scene::TargetPattern::kSolid, {0, 0, 1}, 1.0),
+                         std::make_shared<scene::LinearTrajectory>(kTarget, Eigen::Vector3d::Zero())});
+  scene::RenderSettings rs;
+  rs.defocus = false;
+  rs.motion_blur = false;
+  return std::make_shared<scene::SceneRenderer>(sc, rs);
+}
+
+std::shared_ptr<const optics::CameraHead> one_camera_head() {
+  const optics::CameraIntrinsics K(kFx, kFx, kCx, kCy, kWidth, kHeight);
+  const optics::ThinLens lens(kFx * kPitch, 2.0, 1.0);
+  return std::make_shared<optics::CameraHead>(std::vector<optics::HeadCamera>{{1, Eigen::Vector3d::Zero(), lens, K}},
+                                              optics::PanTiltMount{});
+}
+
+scene::CameraRenderSettings render_settings() {
+  scene::CameraRenderSettings s;
+  s.camera_number = 1;
+  s.frame_period = 1.0 / kFps;
+  s.exposure = 0.001;
+  s.pixel_pitch = kPitch;
+  s.sensor.width = kWidth;
+  s.sensor.height = kHeight;
+  s.sensor.output = scene::SensorOutput::kBgr;
+  s.sensor.noise = false;
+  s.sensor.reference_exposure = 0.001;
+  return s;
+}
+
+std::shared_ptr<const SimulatedWorld> world_with(std::shared_ptr<const PanTiltAngleProvider> platform) {
+  return std::make_shared<SimulatedWorld>(sphere_renderer(),
+                                          std::vector<SimCamera>{{"cam1", one_camera_head(), render_settings(), std::move(platform)}});
+}
+
+// Where the pinhole model puts the target for a camera at the W origin turned by R_y(pan).
+Eigen::Vector2d expected_pixel(double pan) {
+  const double c = std::cos(pan), s = std::sin(pan);
+  const double x = c * kTarget.x() - s * kTarget.z(), y = kTarget.y(), z = s * kTarget.x() + c * kTarget.z();
+  return {kFx * x / z + kCx, kFx * y / z + kCy};
+}
+
+Eigen::Vector2d centroid(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  const cv::Moments m = cv::moments(grey, false);
+  return {m.m10 / m.m00, m.m01 / m.m00};
+}
+
+// Waits (wall time, bounded) until the source has rendered frame `sequence`.
+bool wait_rendered(const SimFrameSource& s, long long sequence) {
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  while (s.last_sequence() < sequence) {
+    if (std::chrono::steady_clock::now() > give_up) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+  return true;
+}
+
+TEST(SimFrameSource, StillPlatformRendersTheTargetWhereThePinholeModelPutsIt) {
+  FakeClock clock;
+  auto platform = std::make_shared<FixedAngles>(PlatformAngles{0.1, 0.0, 0.0, 0.0});
+  SimFrameSource src("cam1", world_with(platform), "cam1", clock);
+  ASSERT_TRUE(src.configure().ok());
+  EXPECT_EQ(src.format(), (model::FrameFormat{kHeight, kWidth, CV_8UC3}));
+  EXPECT_DOUBLE_EQ(src.settings().fps, kFps);
+  ASSERT_TRUE(src.activate().ok());
+  ASSERT_TRUE(wait_rendered(src, 0));
+  camera::Frame f;
+  ASSERT_TRUE(src.read(f).ok());
+  const Eigen::Vector2d c = centroid(f.image), e = expected_pixel(0.1);  // (79.93, 69.95) px
+  EXPECT_NEAR(c.x(), e.x(), 0.1);
+  EXPECT_NEAR(c.y(), e.y(), 0.1);
+  EXPECT_TRUE(src.deactivate().ok());
+}
+
+TEST(SimFrameSource, NewestFrameOnlyStampedAtItsDueTime) {
+  FakeClock clock(5s);
+  auto platform = std::make_shared<FixedAngles>();
+  SimFrameSource src("cam1", world_with(platform), "cam1", clock);
+  ASSERT_TRUE(src.configure().ok());
+  ASSERT_TRUE(src.activate().ok());  // t0 = 5 s
+  ASSERT_TRUE(wait_rendered(src, 0));
+  camera::Frame f;
+  ASSERT_TRUE(src.read(f).ok());
+  EXPECT_EQ(f.sequence, 0u);
+  EXPECT_EQ(f.time, Nanoseconds{5'000'000'000});
+  // Nothing newer until the clock reaches t0 + 1 / fps.
+  EXPECT_TRUE(camera::is_no_new_frame(src.read(f)));
+  // Jump 35 ms: frames 1..3 are due; only the newest (3, due at 30 ms) is rendered and handed out.
+  clock.advance(35ms);
+  ASSERT_TRUE(wait_rendered(src, 3));
+  ASSERT_TRUE(src.read(f).ok());
+  EXPECT_EQ(f.sequence, 3u);
+  EXPECT_EQ(f.time, Nanoseconds{5'030'000'000});
+  EXPECT_EQ(f.device_time, Nanoseconds{30'000'000});
+  EXPECT_EQ(src.frames_rendered(), 2u);
+  EXPECT_TRUE(camera::is_no_new_frame(src.read(f)));
+  EXPECT_TRUE(src.deactivate().ok());
+  EXPECT_TRUE(src.cleanup().ok());
+}
+
+TEST(SimFrameSource, FrameFollowsADevsimServoMovedThroughTheRealDriver) {
+  FakeClock clock;
+  auto unit = make_pan_tilt("devsim+dynamixel:?ids=1,2&mode=position", "head");
+  auto* devsim_unit = dynamic_cast<devsim::DevsimPanTilt*>(unit.get());
+  ASSERT_NE(devsim_unit, nullptr);
+  SimFrameSource src("cam1", world_with(devsim_unit->true_angles()), "cam1", clock);
+  ASSERT_TRUE(unit->configure().ok());
+  ASSERT_TRUE(unit->activate().ok());
+  ASSERT_TRUE(src.configure().ok());
+  ASSERT_TRUE(src.activate().ok());
+  ASSERT_TRUE(wait_rendered(src, 0));
+  camera::Frame f;
+  ASSERT_TRUE(src.read(f).ok());
+  const Eigen::Vector2d c0 = centroid(f.image), e0 = expected_pixel(0.0);  // (100, 70) px
+  EXPECT_NEAR(c0.x(), e0.x(), 0.1);
+  EXPECT_NEAR(c0.y(), e0.y(), 0.1);
+
+  // Command pan = 0.1 rad over the pty; the servo quantises it to whole counts: 0.1 rad =
+  // 65.2 counts -> 65 counts. Wait (reading back through the driver, which also keeps the bus
+  // watchdog fed) until the read-back is that count and the servo model has settled on it.
+  const double goal = 0.1;
+  const double pan = std::round(goal * 4096.0 / (2.0 * M_PI)) * 2.0 * M_PI / 4096.0;
+  ASSERT_TRUE(unit->write_position(goal, 0.0).ok());
+  PanTiltState st;
+  const auto give_up = std::chrono::steady_clock::now() + 10s;
+  do {
+    ASSERT_TRUE(unit->read(st).ok());
+    std::this_thread::sleep_for(2ms);
+  } while ((std::abs(st.pan - pan) > 1e-9 || std::abs(devsim_unit->true_angles()->angles().pan - pan) > 1e-4) &&
+           std::chrono::steady_clock::now() < give_up);
+  ASSERT_NEAR(st.pan, pan, 1e-9);
+
+  clock.advance(10ms);  // frame 1
+  ASSERT_TRUE(wait_rendered(src, 1));
+  ASSERT_TRUE(src.read(f).ok());
+  const Eigen::Vector2d c1 = centroid(f.image), e1 = expected_pixel(pan);
+  EXPECT_NEAR(c1.x(), e1.x(), 0.15);
+  EXPECT_NEAR(c1.y(), e1.y(), 0.15);
+  EXPECT_GT(c0.x() - c1.x(), 15.0);  // the target moved left by about 20 px
+  EXPECT_TRUE(src.deactivate().ok());
+  EXPECT_TRUE(unit->deactivate().ok());
+}
+
+TEST(SimFrameSource, UnknownCameraIsNamedAtConfigure) {
+  FakeClock clock;
+  SimFrameSource src("cam9", world_with(std::make_shared<FixedAngles>()), "cam9", clock);
+  const Status s = src.configure();
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(std::string(s.message), "sim:cam9: no camera 'cam9' in the simulated world (has: cam1)");
+}
+
+TEST(SimFrameSource, SimUriNeedsAWorld) {
+  FakeClock clock;
+  EXPECT_THROW((void)camera::make_frame_source("sim:cam1", clock, "cam1"), std::invalid_argument);
+  auto src = camera::make_frame_source("sim:cam1", clock, "cam1", world_with(std::make_shared<FixedAngles>()));
+  EXPECT_NE(dynamic_cast<SimFrameSource*>(src.get()), nullptr);
+  EXPECT_THROW((void)camera::parse_camera_uri("sim:cam1?fps=30"), std::invalid_argument);
+}
+
+TEST(SimFrameSource, CameraSetOfSimCamerasStartsAndStopsCleanly) {
+  FakeClock clock;
+  auto world = world_with(std::make_shared<FixedAngles>());
+  // Two set members render the same world camera; each has its own thread and buffers.
+  auto set = camera::CameraSetDevice::from_uris("cameras", {{"a", "sim:cam1"}, {"b", "sim:cam1"}}, clock, {}, world);
+  for (int round = 0; round < 3; ++round) {
+    ASSERT_TRUE(set->configure().ok());
+    ASSERT_TRUE(set->activate().ok());  // waits for the first complete set
+    clock.advance(10ms);
+    ASSERT_TRUE(set->deactivate().ok());
+    ASSERT_TRUE(set->cleanup().ok());
+  }
+  // Destroying an active set joins its render threads.
+  ASSERT_TRUE(set->configure().ok());
+  ASSERT_TRUE(set->activate().ok());
+  set.reset();
+  SUCCEED();
+}
+
+}  // namespace
+}  // namespace saccade::hw::sim
