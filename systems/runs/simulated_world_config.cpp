@@ -1,0 +1,104 @@
+// The paper's own parsers build the scene and the heads, so the world and `saccade simulate`
+// cannot drift apart; only the choice of cameras and platforms is new here.
+#include "systems/runs/simulated_world_config.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "model/scene/background.hpp"
+#include "model/scene/target.hpp"
+#include "systems/oike2007/oike_system.hpp"
+#include "systems/zhao2011/zhao2011_system.hpp"
+
+namespace saccade::systems {
+
+namespace {
+
+using hw::sim::SimCamera;
+
+std::shared_ptr<const hw::sim::PanTiltAngleProvider> platform_of(const WorldCameraConfig& c, const PlatformAngleMap& platforms) {
+  const auto it = platforms.find(c.platform);
+  if (it == platforms.end() || !it->second) {
+    std::string known;
+    for (const auto& [name, p] : platforms) known += (known.empty() ? "" : ", ") + name;
+    throw std::invalid_argument(fmt::format("world camera '{}': platform '{}' is not a pan-tilt device of this run (has: {})",
+                                            c.name, c.platform, known.empty() ? "none" : known));
+  }
+  return it->second;
+}
+
+std::shared_ptr<hw::sim::SimulatedWorld> zhao_world(const model::config::ConfigNode& root, const WorldConfig& w,
+                                                    const PlatformAngleMap& platforms, hw::Nanoseconds epoch) {
+  const zhao2011::Zhao2011Config c = zhao2011::parse_zhao2011_config(root);
+  auto scene = std::make_shared<model::scene::Scene>();
+  if (c.background) scene->background = std::make_shared<const model::scene::Background>(c.background_settings);
+  scene->targets.push_back({model::scene::EllipsoidTarget::zhao2011_flower(), c.trajectory});
+  const auto renderer = std::make_shared<const model::scene::SceneRenderer>(scene, c.render);
+  const auto head = std::make_shared<const model::optics::CameraHead>(c.head->head);
+  std::vector<SimCamera> cameras;
+  for (const WorldCameraConfig& wc : w.cameras) {
+    int number = 0;
+    for (int i = 1; i <= head->camera_count(); ++i) {
+      if (wc.camera == std::to_string(i)) number = i;
+    }
+    if (number == 0) {
+      throw std::invalid_argument(fmt::format("world camera '{}': camera '{}' is not one of 1..{} of {}", wc.name, wc.camera,
+                                              head->camera_count(), w.scene_file));
+    }
+    model::scene::CameraRenderSettings p;  // as run_zhao2011 renders camera `number`
+    p.camera_number = number;
+    p.frame_period = c.frame_period;
+    p.exposure = c.exposure;
+    p.pixel_pitch = c.head->pixel_pitch;
+    p.sensor = c.sensor;
+    cameras.push_back({wc.name, head, p, platform_of(wc, platforms)});
+  }
+  return std::make_shared<hw::sim::SimulatedWorld>(renderer, std::move(cameras), epoch);
+}
+
+std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigNode& root, const WorldConfig& w,
+                                                    const PlatformAngleMap& platforms, double duration,
+                                                    hw::Nanoseconds epoch) {
+  const oike2007::OikeSystemConfig c = oike2007::OikeSystemConfig::from_yaml(root);
+  const oike2007::OikeScene scene = oike2007::OikeScene::from_yaml(root.child("scene"), duration);
+  const auto renderer = std::make_shared<const model::scene::SceneRenderer>(scene.scene, c.render);
+  std::vector<SimCamera> cameras;
+  for (const WorldCameraConfig& wc : w.cameras) {
+    int i = -1;
+    if (wc.camera == "left") i = 0;
+    if (wc.camera == "right") i = 1;
+    if (i < 0) {
+      throw std::invalid_argument(
+          fmt::format("world camera '{}': camera '{}' is not left or right of {}", wc.name, wc.camera, w.scene_file));
+    }
+    model::scene::CameraRenderSettings p = oike2007::fv_ptz_render_settings(c, i);
+    p.zoom_focus_inputs = false;  // fixed zoom and focus: see the header
+    cameras.push_back({wc.name, oike2007::fv_ptz_head(c, i), p, platform_of(wc, platforms)});
+  }
+  return std::make_shared<hw::sim::SimulatedWorld>(renderer, std::move(cameras), epoch);
+}
+
+}  // namespace
+
+WorldConfig WorldConfig::from_yaml(const model::config::ConfigNode& node) {
+  WorldConfig w;
+  w.scene_file = node.resolve_path(node.get<std::string>("scene"));
+  for (const model::config::ConfigNode& c : node.children("cameras")) {
+    w.cameras.push_back({c.get<std::string>("name"), c.get<std::string>("camera"), c.get<std::string>("platform")});
+  }
+  if (w.cameras.empty()) node.fail("cameras", "must list at least one camera");
+  return w;
+}
+
+std::shared_ptr<hw::sim::SimulatedWorld> build_simulated_world(const WorldConfig& config, const PlatformAngleMap& platforms,
+                                                               double duration, hw::Nanoseconds epoch) {
+  const auto doc = model::config::ConfigDocument::load_file(config.scene_file);
+  const model::config::ConfigNode root = doc.root();
+  const auto experiment = root.get<std::string>("experiment");
+  if (experiment == "zhao2011") return zhao_world(root, config, platforms, epoch);
+  if (experiment.rfind("oike2007", 0) == 0) return oike_world(root, config, platforms, duration, epoch);
+  root.fail("experiment", fmt::format("'{}' has no simulated world (zhao2011, oike2007_*)", experiment));
+}
+
+}  // namespace saccade::systems

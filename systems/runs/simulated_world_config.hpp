@@ -1,0 +1,65 @@
+// The `world:` section of a `saccade run` config: which simulated world `sim:` cameras render,
+// built from a paper's existing simulation config (configs/zhao2011/*.yaml or
+// configs/oike2007/*.yaml), so a hardware run against simulated devices sees exactly the scene,
+// camera head(s), lenses, sensors and frame rates `saccade simulate` uses.
+//
+//   world:
+//     scene: ../zhao2011/rotation.yaml     # a paper config, relative to this file; its
+//                                          # `experiment:` key says which paper's reader runs
+//     cameras:                             # the world's cameras: name (the sim: URI's),
+//       - {name: cam1, camera: 1, platform: pan_tilt}   # the paper's camera, and the
+//       - {name: cam2, camera: 2, platform: pan_tilt}   # pan-tilt device it is mounted on
+//
+//   Zhao et al. (experiment: zhao2011): camera 1..4 of the camera_head: of that config
+//     (model/optics/camera_head_config.hpp), the flower on its trajectory: and the scene:
+//     background; camera: frame rate, exposure, sensor; render settings as simulated.
+//   Oike et al. (experiment: oike2007_*): camera left | right, each its own one-camera FV-PTZ
+//     head on the baseline (systems/oike2007/oike_system.hpp fv_ptz_head), the scene: target,
+//     trajectory and background. The lens stays at the config's initial zoom and focus: the
+//     hardware run has no simulated zoom/focus drive (the render block's zoom inputs are off).
+//
+// The world's keys are read by this document's strict reader (unknown keys are errors). The
+// paper config is read by that paper's own strict parser, which names its file and key for a
+// missing or mistyped key; keys only the paper's experiment reports use are not flagged here.
+// `platform` names a pan-tilt device of the run; the run supplies that device's true angles
+// (devsim+ URIs: the simulator's motion model, hw/devsim/devsim_pan_tilt.hpp).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hw/clock.hpp"
+#include "hw/sim/simulated_world.hpp"
+#include "model/config/yaml_config.hpp"
+
+namespace saccade::systems {
+
+/// One world camera as configured.
+struct WorldCameraConfig {
+  std::string name;      ///< the camera's name (sim:NAME, the camera set's state name)
+  std::string camera;    ///< the paper's camera: "1".."4" (Zhao) or "left" / "right" (Oike)
+  std::string platform;  ///< the pan-tilt device it is mounted on
+};
+
+/// The parsed `world:` section.
+struct WorldConfig {
+  std::string scene_file;  ///< resolved path of the paper config
+  std::vector<WorldCameraConfig> cameras;
+
+  /// @throws model::config::ConfigError naming file and key.
+  static WorldConfig from_yaml(const model::config::ConfigNode& node);
+};
+
+/// Platform name -> the true angles of that pan-tilt unit.
+using PlatformAngleMap = std::map<std::string, std::shared_ptr<const hw::sim::PanTiltAngleProvider>>;
+
+/// Loads the paper config and builds the world. `duration` [s] bounds tabulated trajectories
+/// (Oike et al.'s pendulum); `epoch` is the clock time at which scene time is 0.
+/// @throws model::config::ConfigError naming the paper config's file and key;
+/// std::invalid_argument naming the world camera for an unknown paper camera or platform.
+std::shared_ptr<hw::sim::SimulatedWorld> build_simulated_world(const WorldConfig& config, const PlatformAngleMap& platforms,
+                                                               double duration, hw::Nanoseconds epoch);
+
+}  // namespace saccade::systems
