@@ -3,8 +3,11 @@
 #include "hw/sim/sim_frame_source.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <span>
 #include <stdexcept>
@@ -56,7 +59,11 @@ Status SimFrameSource::on_activate() {
 }
 
 void SimFrameSource::render_loop() {
-  using model::scene::CameraRenderBlock;
+  // Lowering one's own priority is always permitted; a failure only leaves it unchanged.
+  const auto tid = static_cast<id_t>(::gettid());
+  errno = 0;
+  const int nice = ::getpriority(PRIO_PROCESS, tid);
+  if (errno == 0) (void)::setpriority(PRIO_PROCESS, tid, std::min(nice + kRenderNice, 19));
   // The block's inputs: angles and rates at the render instant. Allocated once, here.
   model::PortValue angles{Eigen::VectorXd::Zero(2), {}}, rates{Eigen::VectorXd::Zero(2), {}};
   const model::PortValue* inputs[2] = {&angles, &rates};

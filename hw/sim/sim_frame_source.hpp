@@ -14,6 +14,10 @@
 // instant, on the loop clock), device_time = t_n* - t0, sequence = device_frame_id = n*.
 // Pixels and noise are exactly CameraRenderBlock's for the same inputs (it does the render).
 // A render that throws stops the thread; read() then returns kDeactivate naming the camera.
+// The render thread lowers its own scheduling priority by kRenderNice (Linux per-thread nice):
+// when the machine cannot render every camera at its frame rate, the cameras drop frames
+// instead of starving the loop thread that consumes them (as real cameras would not load the
+// host's CPU at all).
 #pragma once
 
 #include <atomic>
@@ -34,6 +38,8 @@ class SimFrameSource final : public camera::FrameSource {
  public:
   /// Longest wall-clock sleep between two looks at the clock.
   static constexpr std::chrono::microseconds kMaxPoll{500};
+  /// Nice increment of the render thread.
+  static constexpr int kRenderNice = 10;
 
   /// @param camera  name of the camera in `world`
   /// @throws std::invalid_argument for a null world or an empty camera name.

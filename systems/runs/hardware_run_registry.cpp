@@ -13,6 +13,7 @@ std::unique_ptr<HardwareRun> load_hardware_run(const std::string& config_path) {
   static const std::map<std::string, Factory> kinds = {
       {"servo_step", make_servo_step_run},
       {"pan_tilt_velocity", make_pan_tilt_velocity_run},
+      {"zhao2011", make_zhao2011_run},
   };
   auto doc = model::config::ConfigDocument::load_file(config_path);
   const auto root = doc.root();

@@ -1,0 +1,344 @@
+// `saccade run` kind zhao2011: Zhao et al.'s discrete tracking blocks (vision eq. 8-13,
+// stereo eq. 14 and 7, target filter, weighted-centroid control eq. 15-20) in the fixed-rate
+// loop against four cameras (one CameraSetDevice) and a position-commanded pan-tilt unit,
+// through the safety supervisor.
+//
+//   run: zhao2011
+//   duration_s: 2.0
+//   system: ../zhao2011/rotation.yaml        the Zhao experiment config (zhao2011_experiment.hpp):
+//                                            camera head, switching points, vision, controller,
+//                                            predictor, frame rate
+//   cameras:                                 exactly cam1..cam4 (the paper's numbers), any URIs
+//     - {name: cam1, uri: "sim:cam1"}        (hw/camera/camera_uri.hpp)
+//   camera_set: {policy: reuse_last | fail, max_stale_cycles: 0, first_frame_timeout_s: 5}  optional
+//   pan_tilt: "dynamixel:/dev/ttyUSB0?baud=4000000&ids=1,2&mode=position"   position mode
+//   world: {...}                             only for sim: cameras (simulated_world_config.hpp);
+//                                            platform: pan_tilt, and pan_tilt must be devsim+
+//   status_line: true
+//   loop: {...}                              hw/loop_config.hpp (period = the frame period)
+//   safety: {limit_action, stale_timeout_s, pan: {...}, tilt: {...}}   position-mode supervisor
+//
+// The diagram is run_zhao2011's minus its continuous part: the render blocks are replaced by
+// the camera set (exported inputs cam1..cam4 -> vision.frame_1..4) and the servo + platform by
+// the unit, which takes the controller's angle reference directly (exported output
+// angle_command -> pan_tilt.angle_command; the unit's own position loop plays the JointServo)
+// and reports its angle (pan_tilt.angle -> exported input angle -> vision.angles,
+// controller.angles). The velocity observer feeds only the servo in simulation, so it is not
+// part of this diagram. Writes log.csv, loop_stats.json, summary.md/json.
+#include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
+
+#include <atomic>
+#include <chrono>
+
+#include "controllers/weighted_centroid.hpp"
+#include "estimation/target_kalman_filter.hpp"
+#include "estimation/zhao_stereo_block.hpp"
+#include "estimation/zhao_vision_block.hpp"
+#include "hw/camera/camera_set_device.hpp"
+#include "hw/camera/camera_uri.hpp"
+#include "hw/clock.hpp"
+#include "hw/devsim/devsim_pan_tilt.hpp"
+#include "hw/fixed_rate_loop.hpp"
+#include "hw/pan_tilt_loop_device.hpp"
+#include "hw/pan_tilt_uri.hpp"
+#include "hw/safety/halt_guard.hpp"
+#include "hw/safety/safety_supervisor.hpp"
+#include "hw/signal_stop.hpp"
+#include "model/diagram_builder.hpp"
+#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/run_kinds.hpp"
+#include "systems/runs/run_status_line.hpp"
+#include "systems/runs/simulated_world_config.hpp"
+#include "systems/summary.hpp"
+#include "systems/zhao2011/zhao2011_system.hpp"
+
+namespace saccade::systems {
+
+namespace {
+
+using model::config::ConfigNode;
+namespace safety = hw::safety;
+
+constexpr const char* kPanTilt = "pan_tilt";
+constexpr const char* kCameras = "cameras";
+
+/// Preallocated per-cycle rows, and the atomics the status line reads.
+class TrackingLog final : public hw::CycleObserver {
+ public:
+  struct Row {
+    double t, angle_pan, angle_tilt, command_pan, command_tilt, x, y, z, camera, valid, max_skew, stale, wake, exec;
+  };
+  TrackingLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
+              hw::Nanoseconds period)
+      : position_(d.output_locator("stereo.position")),
+        camera_(d.output_locator("stereo.camera")),
+        valid_(d.output_locator("stereo.valid")),
+        angle_(unit.state_index("angle")),
+        command_(unit.command_index("angle_command")),
+        skew_(cams.state_index("max_skew")),
+        stale_(cams.state_index("stale_count")),
+        period_(period) {
+    rows_.reserve(capacity);
+  }
+
+  void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx,
+                const std::vector<hw::LoopDevice*>& devices) noexcept override {
+    const hw::LoopDevice& cams = *devices[0];
+    const hw::LoopDevice& unit = *devices[1];
+    if (previous_slot_ >= 0) {
+      const long long err = std::llabs(((r.wake - previous_wake_) - (r.slot - previous_slot_) * period_).count());
+      long long seen = max_period_error_.load();
+      while (err > seen && !max_period_error_.compare_exchange_weak(seen, err)) {
+      }
+    }
+    previous_slot_ = r.slot;
+    previous_wake_ = r.wake;
+    cycles_.fetch_add(1);
+    if (r.overrun) overruns_.fetch_add(1);
+    t_.store(r.t);
+    const double valid = ctx.output(valid_).vector[0];
+    const double camera = ctx.output(camera_).vector[0];
+    tracking_camera_.store(valid > 0.5 ? static_cast<int>(camera) : 0);
+    skew_now_.store(cams.state_value(skew_)[0]);
+    if (rows_.size() == rows_.capacity()) return;
+    const Eigen::VectorXd& p = ctx.output(position_).vector;
+    const Eigen::VectorXd& a = unit.state_value(angle_);
+    const Eigen::VectorXd& c = unit.command_value(command_);
+    rows_.push_back({r.t, a[0], a[1], c[0], c[1], p[0], p[1], p[2], camera, valid, cams.state_value(skew_)[0],
+                     cams.state_value(stale_)[0], 1e-9 * static_cast<double>((r.wake - r.deadline).count()),
+                     1e-9 * static_cast<double>((r.end - r.wake).count())});
+  }
+
+  [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
+  [[nodiscard]] long long cycles() const { return cycles_.load(); }
+  [[nodiscard]] long long overruns() const { return overruns_.load(); }
+  [[nodiscard]] double t() const { return t_.load(); }
+  [[nodiscard]] int tracking_camera() const { return tracking_camera_.load(); }
+  [[nodiscard]] double skew() const { return skew_now_.load(); }
+  double take_max_period_error() { return 1e-9 * static_cast<double>(max_period_error_.exchange(0)); }
+
+ private:
+  model::PortLocator position_, camera_, valid_;
+  int angle_, command_, skew_, stale_;
+  hw::Nanoseconds period_;
+  std::vector<Row> rows_;
+  long long previous_slot_ = -1;
+  hw::Nanoseconds previous_wake_{0};
+  std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
+  std::atomic<double> t_{0.0}, skew_now_{0.0};
+  std::atomic<int> tracking_camera_{0};
+};
+
+class Zhao2011HardwareRun final : public HardwareRun {
+ public:
+  explicit Zhao2011HardwareRun(const ConfigNode& root)
+      : duration_(root.get<double>("duration_s")),
+        pan_tilt_(root.get<std::string>("pan_tilt")),
+        status_line_(root.get_or<bool>("status_line", true)),
+        loop_(hw::LoopConfig::from_yaml(root.child("loop"))) {
+    if (!(duration_ > 0.0)) root.fail("duration_s", "must be > 0");
+    {
+      const std::string file = root.resolve_path(root.get<std::string>("system"));
+      const auto doc = model::config::ConfigDocument::load_file(file);
+      system_ = zhao2011::parse_zhao2011_config(doc.root());
+    }
+    read_cameras(root);
+    if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);
+    bool any_sim = false;
+    for (const auto& c : cameras_) any_sim = any_sim || c.uri.rfind("sim:", 0) == 0;
+    if (any_sim && !world_) root.fail("cameras", "sim: cameras need a `world:` section");
+
+    const ConfigNode s = root.child("safety");
+    safety_ = safety::SafetyConfig::for_pan_tilt(kPanTilt, safety::CommandKind::kPosition,
+                                                 safety::AxisLimits::from_yaml(s.child("pan")),
+                                                 safety::AxisLimits::from_yaml(s.child("tilt")));
+    safety_.read_policy(s);
+    for (auto& rule : safety::SafetySupervisor::guard_rules(safety_)) loop_.guard.push_back(std::move(rule));
+    // The URI is checked now (scheme, keys, position mode) so a typo fails before anything opens.
+    try {
+      auto probe = hw::make_pan_tilt(pan_tilt_, kPanTilt);
+      if (probe->mode() != hw::PanTiltMode::kPosition) root.fail("pan_tilt", "zhao2011 needs a position-mode unit (mode=position)");
+      if (world_ && dynamic_cast<hw::devsim::DevsimPanTilt*>(probe.get()) == nullptr) {
+        root.fail("pan_tilt", "sim: cameras need a simulated unit (devsim+dynamixel: or devsim+ptu:) to know where they look");
+      }
+    } catch (const std::invalid_argument& e) {
+      root.fail("pan_tilt", e.what());
+    }
+  }
+
+  std::shared_ptr<const model::Diagram> diagram() const override {
+    const zhao2011::Zhao2011Config& c = system_;
+    const model::optics::CameraHead& head = c.head->head;
+    const bool prediction = c.filter.mode == estimation::TargetFilterMode::kKalman;
+    model::DiagramBuilder b;
+    b.add<estimation::ZhaoVisionBlock>("vision", c.vision);
+    b.add<estimation::ZhaoStereoBlock>("stereo", head, c.switching_points, c.frame_period);
+    b.add<estimation::TargetFilterBlock>("target_filter", c.filter);
+    controllers::WeightedCentroidParams ctl = c.controller;
+    ctl.use_prediction = prediction;
+    b.add<controllers::WeightedCentroidController>("controller", head, ctl);
+    for (int i = 1; i <= 4; ++i) b.export_input(fmt::format("cam{}", i), fmt::format("vision.frame_{}", i));
+    b.export_input("angle", "vision.angles");
+    b.export_input("angle", "controller.angles");
+    b.connect("vision.centroids", "stereo.centroids");
+    b.connect("vision.pair", "stereo.pair");
+    b.connect("vision.frame_angles", "stereo.frame_angles");
+    b.connect("stereo.position", "target_filter.position");
+    b.connect("stereo.valid", "target_filter.valid");
+    b.connect("vision.centroids", "controller.centroids");
+    b.connect("vision.frame_angles", "controller.frame_angles");
+    b.connect("target_filter.prediction", "controller.target");
+    b.connect("target_filter.valid", "controller.target_valid");
+    b.export_output("angle_command", "controller.reference");
+    return b.build();
+  }
+
+  void run(const std::filesystem::path& out, std::optional<double> duration) const override {
+    const double seconds = duration.value_or(duration_);
+    const auto diagram = this->diagram();
+    const auto& pan = safety_.axes[0].limits;
+    const auto& tilt = safety_.axes[1].limits;
+    const hw::PanTiltLimits host{pan.position_min, pan.position_max, tilt.position_min, tilt.position_max,
+                                 pan.velocity_max, tilt.velocity_max};
+    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTilt, host);
+    safety::HaltGuard halt_guard({unit.get()});
+    hw::SteadyClock clock(hw::from_seconds(loop_.spin_margin));
+
+    // With sim: cameras, OpenCV's one shared worker pool would serve both the render threads
+    // and the loop's vision block, and the loop then waits behind render jobs (measured here:
+    // single cycles of 0.4-0.55 s at 500 Hz). The render threads are the parallelism, so
+    // OpenCV runs serially in each thread for the run (restored afterwards).
+    struct OpenCvThreads {
+      int saved = cv::getNumThreads();
+      explicit OpenCvThreads(bool serial) {
+        if (serial) cv::setNumThreads(1);
+      }
+      ~OpenCvThreads() { cv::setNumThreads(saved); }
+    } opencv_threads(world_.has_value());
+    std::shared_ptr<const hw::sim::SimulatedWorld> world;
+    if (world_) {
+      auto* sim_unit = dynamic_cast<hw::devsim::DevsimPanTilt*>(&unit->unit());
+      if (!sim_unit) throw std::runtime_error("zhao2011: sim: cameras need a devsim+ pan-tilt unit");
+      world = build_simulated_world(*world_, {{kPanTilt, sim_unit->true_angles()}}, seconds + 1.0, clock.now());
+    }
+    auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, cameras_, clock, camera_options_, world);
+
+    hw::FixedRateLoop loop(diagram, {cams.get(), unit.get()}, clock, loop_);
+    auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
+    safety::SafetySupervisor& supervisor = *owned;
+    loop.add_filter(std::move(owned));
+    TrackingLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, *diagram, *cams, *unit, loop.period());
+    loop.set_observer(&log);
+    hw::SignalStop signals;
+    loop.set_stop_flag(&hw::SignalStop::flag());
+    try {
+      loop.configure();
+      loop.activate();
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("zhao2011: cannot start: {} (nothing was moved)", e.what()));
+    }
+    RunStatusLine status(status_line_, [&log, &supervisor, seconds, last = std::chrono::steady_clock::now(),
+                                        last_cycles = 0LL]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      const long long cycles = log.cycles();
+      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
+      last = now;
+      last_cycles = cycles;
+      const int cam = log.tracking_camera();
+      return fmt::format("  t {:6.2f}/{:.1f} s | {:7.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | {} | skew {:6.2f} ms | {}",
+                         log.t(), seconds, rate, 1e3 * log.take_max_period_error(), log.overruns(),
+                         cam > 0 ? fmt::format("tracking, camera {}", cam) : std::string("searching        "),
+                         1e3 * log.skew(), safety::to_string(supervisor.state()));
+    });
+    const hw::LoopResult result = loop.run_for(seconds);
+    status.stop();
+
+    std::string csv = "t,angle_pan,angle_tilt,command_pan,command_tilt,x,y,z,camera,valid,max_skew_s,stale_cameras,wake_latency_s,execution_s\n";
+    for (const auto& r : log.rows()) {
+      csv += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{},{},{:.3e},{},{:.3e},{:.3e}\n", r.t, r.angle_pan,
+                         r.angle_tilt, r.command_pan, r.command_tilt, r.x, r.y, r.z, r.camera, r.valid, r.max_skew, r.stale,
+                         r.wake, r.exec);
+    }
+    write_file_atomically(out / "log.csv", csv);
+    hw::write_loop_stats_json(loop.stats(), (out / "loop_stats.json").string());
+    fmt::print("{}\n", hw::format_loop_stats(loop.stats()));
+    const hw::camera::FrameSet& set = cams->frame_set();
+    long long tracked = 0;
+    for (const auto& r : log.rows()) tracked += r.valid > 0.5 ? 1 : 0;
+
+    Summary summary;
+    summary.title = "Zhao et al. 2011 four-camera tracking head in the fixed-rate loop";
+    summary.figures["pan_tilt"] = pan_tilt_;
+    nlohmann::json cam_uris;
+    for (const auto& c : cameras_) cam_uris[c.name] = c.uri;
+    summary.figures["cameras"] = cam_uris;
+    summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
+    summary.figures["stop_message"] = result.message;
+    summary.figures["cycles"] = static_cast<long long>(log.rows().size());
+    summary.figures["cycles_with_valid_stereo"] = tracked;
+    summary.figures["camera_set"] = {{"reads", set.cycles()},
+                                     {"reads_with_stale_frames", set.stale_cycles()},
+                                     {"worst_skew_s", hw::to_seconds(set.worst_skew())}};
+    summary.figures["supervisor"] = {{"state", std::string(safety::to_string(supervisor.state()))},
+                                     {"fault", std::string(supervisor.fault_message())},
+                                     {"position_clamps", supervisor.counters().position_clamps},
+                                     {"velocity_clamps", supervisor.counters().velocity_clamps},
+                                     {"trips", supervisor.counters().trips}};
+    summary.notes.push_back("log.csv: measured and commanded angles, the stereo position (eq. 14), the selected camera "
+                            "(eq. 7), the camera set's skew and stale count, and the loop timing per cycle.");
+    write_summary(summary, out);
+    if (result.safe_stop()) {
+      throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason),
+                                           result.t, result.device, result.message));
+    }
+  }
+
+ private:
+  void read_cameras(const ConfigNode& root) {
+    for (const ConfigNode& c : root.children("cameras")) cameras_.push_back({c.get<std::string>("name"), c.get<std::string>("uri")});
+    for (int i = 1; i <= 4; ++i) {
+      int found = 0;
+      for (const auto& c : cameras_) found += c.name == fmt::format("cam{}", i) ? 1 : 0;
+      if (found != 1 || cameras_.size() != 4) root.fail("cameras", "must name exactly cam1, cam2, cam3 and cam4 (Zhao et al.'s four heads)");
+    }
+    for (const auto& c : cameras_) {
+      try {
+        (void)hw::camera::parse_camera_uri(c.uri);
+      } catch (const std::invalid_argument& e) {
+        root.fail("cameras", fmt::format("camera '{}': {}", c.name, e.what()));
+      }
+    }
+    if (const auto s = root.optional_child("camera_set")) {
+      const std::string policy = s->get_or<std::string>("policy", "reuse_last");
+      if (policy == "reuse_last") {
+        camera_options_.policy = hw::camera::MissingFramePolicy::kReuseLast;
+      } else if (policy == "fail") {
+        camera_options_.policy = hw::camera::MissingFramePolicy::kFail;
+      } else {
+        s->fail("policy", "must be reuse_last or fail");
+      }
+      camera_options_.max_stale_cycles = s->get_or<int>("max_stale_cycles", 0);
+      if (camera_options_.max_stale_cycles < 0) s->fail("max_stale_cycles", "must be >= 0");
+      const double timeout = s->get_or<double>("first_frame_timeout_s", 2.0);
+      if (!(timeout >= 0.0)) s->fail("first_frame_timeout_s", "must be >= 0");
+      camera_options_.first_frame_timeout = std::chrono::milliseconds(std::llround(timeout * 1e3));
+    }
+  }
+
+  double duration_;
+  std::string pan_tilt_;
+  bool status_line_;
+  hw::LoopConfig loop_;
+  zhao2011::Zhao2011Config system_;
+  std::vector<hw::camera::CameraSpec> cameras_;
+  hw::camera::CameraSetOptions camera_options_;
+  std::optional<WorldConfig> world_;
+  safety::SafetyConfig safety_;
+};
+
+}  // namespace
+
+std::unique_ptr<HardwareRun> make_zhao2011_run(const ConfigNode& root) { return std::make_unique<Zhao2011HardwareRun>(root); }
+
+}  // namespace saccade::systems
