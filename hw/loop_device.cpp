@@ -38,7 +38,15 @@ bool named(const std::vector<model::PortSpec>& specs, const std::string& name) {
 }
 }  // namespace
 
-int LoopDevice::state_index(const std::string& n) const { return find(state_specs_, n, name(), "state"); }
+int LoopDevice::state_index(const std::string& n) const {
+  if (!named(state_specs_, n) && !frame_specs_.empty()) {
+    // The error lists both kinds of state, since bindings name either.
+    std::vector<model::PortSpec> all = state_specs_;
+    all.insert(all.end(), frame_specs_.begin(), frame_specs_.end());
+    (void)find(all, n, name(), "state");
+  }
+  return find(state_specs_, n, name(), "state");
+}
 int LoopDevice::command_index(const std::string& n) const { return find(command_specs_, n, name(), "command"); }
 
 int LoopDevice::find_frame_state(const std::string& n) const {

@@ -79,6 +79,10 @@ Status CameraSetDevice::on_configure() {
 }
 
 Status CameraSetDevice::on_activate() {
+  // A fresh set: frames kept from a previous activation must not count as this one's.
+  std::vector<FrameSource*> raw;
+  for (NamedSource& n : sources_) raw.push_back(n.source.get());
+  set_ = std::make_unique<FrameSet>(std::move(raw), options_.policy, options_.max_stale_cycles);
   for (size_t i = 0; i < sources_.size(); ++i) {
     const Status st = sources_[i].source->activate();
     if (!st.ok()) {

@@ -16,7 +16,8 @@
 //   configure()  opens every source in order; if one is missing or unreachable the ones
 //                already opened are closed again and the Status names the camera and its URI
 //                ("camera 'cam2' (file:/data/clip.avi): ..."): nothing is left open or started.
-//   activate()   starts every source (grab / decoder / render threads), then waits, at most
+//   activate()   starts a fresh FrameSet (nothing kept from an earlier activation) and every
+//                source (grab / decoder / render threads), then waits, at most
 //                first_frame_timeout (wall time), until one FrameSet read succeeds, so the
 //                loop starts with a frame from every camera; a camera that delivers nothing
 //                in time fails activation with a Status naming it (the sources are stopped).
@@ -82,7 +83,7 @@ class CameraSetDevice final : public LoopDevice {
   [[nodiscard]] int size() const { return static_cast<int>(sources_.size()); }
   [[nodiscard]] const FrameSource& source(int i) const { return *sources_[static_cast<size_t>(i)].source; }
   [[nodiscard]] const std::string& uri(int i) const { return sources_[static_cast<size_t>(i)].uri; }
-  /// The set (skews, stale counters) behind the states.
+  /// The set (skews, stale counters) behind the states; replaced at each activate().
   [[nodiscard]] const FrameSet& frame_set() const { return *set_; }
   [[nodiscard]] const CameraSetOptions& options() const { return options_; }
 

@@ -178,6 +178,21 @@ TEST(FrameState, KindMismatchIsABindingError) {
   }
 }
 
+TEST(FrameState, UnknownStateInBindingsListsFrameStatesToo) {
+  const double T = 0.001;
+  FakeClock clock;
+  FrameProbe cam("cam");
+  LoopConfig c = config_for(T);
+  c.bindings.push_back({"cam", {{"imag", "image"}}, {{"seen", "seen"}}});
+  FixedRateLoop loop(reader_diagram(T, "image"), {&cam}, clock, c);
+  try {
+    loop.configure();
+    ADD_FAILURE() << "expected a binding error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "device 'cam' has no state 'imag' (has: image)");
+  }
+}
+
 TEST(FrameState, DeclarationErrorsNameTheState) {
   struct Bad final : LoopDevice {
     Bad() : LoopDevice("bad") {}

@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
@@ -180,6 +181,51 @@ TEST(CameraSetDevice, ReadDoesNotAllocate) {
   }
   EXPECT_EQ(counted, 0);
   EXPECT_TRUE(dev->deactivate().ok());
+}
+
+/// A camera that has a frame only when the test says so.
+class StubSource final : public FrameSource {
+ public:
+  explicit StubSource(std::string name) : FrameSource(std::move(name)) {}
+  std::atomic<bool> has_frame{false};
+
+ protected:
+  Status on_configure() override {
+    settings_.width = 4;
+    settings_.height = 3;
+    settings_.cv_type = CV_8UC1;
+    image_.create(3, 4, CV_8UC1);
+    return Status::success();
+  }
+  Status on_read(Frame& out) override {
+    if (!has_frame.exchange(false)) return Status::error(kNoNewFrame);
+    out.image = image_;
+    out.sequence = n_++;
+    return Status::success();
+  }
+
+ private:
+  cv::Mat image_;
+  std::uint64_t n_ = 0;
+};
+
+TEST(CameraSetDevice, ReactivationDoesNotReuseTheLastSessionsFrames) {
+  auto stub = std::make_unique<StubSource>("cam1");
+  StubSource& s = *stub;
+  std::vector<CameraSetDevice::NamedSource> sources;
+  sources.push_back({std::move(stub), "stub:cam1"});
+  CameraSetOptions o;
+  o.first_frame_timeout = 20ms;
+  CameraSetDevice dev("cameras", std::move(sources), o);
+  ASSERT_TRUE(dev.configure().ok());
+  s.has_frame = true;
+  ASSERT_TRUE(dev.activate().ok());
+  ASSERT_TRUE(dev.deactivate().ok());
+  // No frame this time: the start-up wait must fail, not hand out the previous session's frame.
+  const Status a = dev.activate();
+  ASSERT_FALSE(a.ok());
+  EXPECT_NE(std::string(a.message).find("camera 'cam1': no frame yet"), std::string::npos) << a.message;
+  EXPECT_EQ(dev.state(), DeviceState::kInactive);
 }
 
 /// Stateless: "levels" = mean grey of frame inputs "cam1" (BGR) and "cam2" (grey) [1].
