@@ -189,6 +189,67 @@ Eigen::Vector2d aim_at(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& p
   return Eigen::Vector2d(std::atan2(d.x(), d.z()), std::atan2(-d.y(), std::hypot(d.x(), d.z())));
 }
 
+estimation::kmeans::StereoTrackerParams oike_tracker_params(const OikeSystemConfig& c,
+                                                           estimation::kmeans::CouplingMethod method) {
+  estimation::kmeans::StereoTrackerParams tp;
+  tp.tracker = c.tracker;
+  tp.method = method;
+  tp.period = 1.0 / c.frame_rate;
+  for (int i = 0; i < 2; ++i) {
+    auto& geo = tp.cameras[static_cast<size_t>(i)];
+    geo.centre_B = c.centre(i);
+    geo.pixel_pitch = c.camera.pixel_pitch;
+    geo.width = c.camera.width;
+    geo.height = c.camera.height;
+  }
+  return tp;
+}
+
+cv::Rect oike_initial_box(const OikeSystemConfig& c, const OikeScene& scene, const Eigen::Vector3d& p0, int i) {
+  const double cx = 0.5 * (c.camera.width - 1);
+  const double cy = 0.5 * (c.camera.height - 1);
+  // The target is on the optical axis in the first frame: the box is its projected extent.
+  const double z = (p0 - c.centre(i)).norm();
+  const double f_px = c.zoom.initial_focal_length / c.camera.pixel_pitch;
+  const double half_w = c.box_scale * f_px * scene.target.semi_axes().x() / z;
+  const double half_h = c.box_scale * f_px * scene.target.semi_axes().y() / z;
+  return cv::Rect(static_cast<int>(std::lround(cx - half_w)), static_cast<int>(std::lround(cy - half_h)),
+                  static_cast<int>(std::lround(2 * half_w)), static_cast<int>(std::lround(2 * half_h)));
+}
+
+OikeControllerPorts add_oike_controller(model::DiagramBuilder& b, const OikeSystemConfig& c,
+                                        const estimation::kmeans::StereoTrackerParams& tp) {
+  const char* side[2] = {"left", "right"};
+  OikeControllerPorts ports;
+  for (int i = 0; i < 2; ++i) {
+    const std::string s = side[i];
+    const auto& geo = tp.cameras[static_cast<size_t>(i)];
+    b.add<controllers::TargetAngleOffset>("angle_" + s, c.camera.pixel_pitch, geo.cx(), geo.cy());
+    b.add<controllers::OikePidAxis>("pid_" + s + "_pan", c.pan_pid);
+    b.add<controllers::OikePidAxis>("pid_" + s + "_tilt", c.tilt_pid);
+    b.add<Mux2>("mux_" + s, "rad/s");
+  }
+  b.add<estimation::kmeans::StereoTrackerBlock>("tracker", tp);
+  for (int i = 0; i < 2; ++i) {
+    const std::string s = side[i];
+    auto& p = ports.cameras[static_cast<size_t>(i)];
+    p.frame = "tracker.frame_" + s;
+    p.angles = {"tracker.angles_" + s};
+    p.focal_length = {"tracker.focal_length_" + s, "angle_" + s + ".focal_length"};
+    b.connect("tracker.centre_" + s, "angle_" + s + ".centre");
+    for (const char* axis : {"pan", "tilt"}) {
+      const std::string pid = "pid_" + s + "_" + axis;
+      b.connect("angle_" + s + ".s", pid + ".s");
+      p.rates.push_back(pid + ".v_cam");
+    }
+    b.connect("pid_" + s + "_pan.v_u", "mux_" + s + ".a");
+    b.connect("pid_" + s + "_tilt.v_u", "mux_" + s + ".b");
+    p.rate_command = "mux_" + s + ".y";
+  }
+  ports.distance = "tracker.distance";
+  return ports;
+}
+
 OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene,
                                estimation::kmeans::CouplingMethod method) {
   const double T = 1.0 / c.frame_rate;
@@ -196,12 +257,11 @@ OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene
   const Eigen::Vector3d p0 = scene.trajectory->at(0.0).p_W;
   const char* side[2] = {"left", "right"};
 
-  estimation::kmeans::StereoTrackerParams tp;
-  tp.tracker = c.tracker;
-  tp.method = method;
-  tp.period = T;
+  estimation::kmeans::StereoTrackerParams tp = oike_tracker_params(c, method);
   OikeDiagram out;
   model::DiagramBuilder b;
+  // The simulated boundary: render blocks, PTU plants, zoom lenses, focus mechanisms and their
+  // controller around the shared discrete controller (add_oike_controller).
   for (int i = 0; i < 2; ++i) {
     const std::string s = side[i];
     const Eigen::Vector2d q0 = aim_at(c.centre(i), p0);
@@ -209,31 +269,16 @@ OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene
 
     b.add<model::scene::CameraRenderBlock>("cam_" + s, renderer, fv_ptz_head(c, i), fv_ptz_render_settings(c, i));
 
-    auto& geo = tp.cameras[static_cast<size_t>(i)];
-    geo.centre_B = c.centre(i);
-    geo.pixel_pitch = c.camera.pixel_pitch;
-    geo.width = c.camera.width;
-    geo.height = c.camera.height;
-    // The target is on the optical axis in the first frame: the box is its projected extent.
-    const double z = (p0 - c.centre(i)).norm();
-    const double f_px = c.zoom.initial_focal_length / c.camera.pixel_pitch;
-    const double half_w = c.box_scale * f_px * scene.target.semi_axes().x() / z;
-    const double half_h = c.box_scale * f_px * scene.target.semi_axes().y() / z;
     auto& init = tp.initialisation[static_cast<size_t>(i)];
     init.mode = estimation::kmeans::TrackerInitialisation::Mode::kBox;
     init.box_target_centres = c.box_target_centres;
-    init.box = cv::Rect(static_cast<int>(std::lround(geo.cx() - half_w)), static_cast<int>(std::lround(geo.cy() - half_h)),
-                        static_cast<int>(std::lround(2 * half_w)), static_cast<int>(std::lround(2 * half_h)));
+    init.box = oike_initial_box(c, scene, p0, i);
 
     model::plants::PtuVelocityUnitParams ptu = c.ptu;
     ptu.initial_angles = q0;
     model::plants::add_ptu_velocity_unit(b, "ptu_" + s, ptu);
     b.add<model::plants::ZoomLens>("zoom_" + s, c.zoom);
     b.add<model::plants::FocusMechanism>("focus_" + s, c.focus);
-    b.add<controllers::TargetAngleOffset>("angle_" + s, c.camera.pixel_pitch, geo.cx(), geo.cy());
-    b.add<controllers::OikePidAxis>("pid_" + s + "_pan", c.pan_pid);
-    b.add<controllers::OikePidAxis>("pid_" + s + "_tilt", c.tilt_pid);
-    b.add<Mux2>("mux_" + s, "rad/s");
     controllers::ZoomFocusParams zp;
     zp.camera = i;
     zp.zoom_control = c.zoom_control[static_cast<size_t>(i)];
@@ -245,27 +290,20 @@ OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene
         c.focus_table ? *c.focus_table : controllers::FocusTable({1.0, 2.0}, {c.focus.initial_position, c.focus.initial_position});
     b.add<controllers::ZoomFocusController>("zf_" + s, zp, table);
   }
-  b.add<estimation::kmeans::StereoTrackerBlock>("tracker", tp);
+  const OikeControllerPorts ctl = add_oike_controller(b, c, tp);
   for (int i = 0; i < 2; ++i) {
     const std::string s = side[i];
+    const auto& p = ctl.cameras[static_cast<size_t>(i)];
     b.connect("ptu_" + s + ".angles", "cam_" + s + ".angles");
     b.connect("ptu_" + s + ".rates", "cam_" + s + ".rates");
     b.connect("zoom_" + s + ".focal_length", "cam_" + s + ".focal_length");
     b.connect("focus_" + s + ".focus_distance", "cam_" + s + ".focus_distance");
-    b.connect("cam_" + s + ".frame", "tracker.frame_" + s);
-    b.connect("ptu_" + s + ".angles", "tracker.angles_" + s);
-    b.connect("zoom_" + s + ".focal_length", "tracker.focal_length_" + s);
-    b.connect("tracker.centre_" + s, "angle_" + s + ".centre");
-    b.connect("zoom_" + s + ".focal_length", "angle_" + s + ".focal_length");
-    for (const char* axis : {"pan", "tilt"}) {
-      const std::string pid = "pid_" + s + "_" + axis;
-      b.connect("angle_" + s + ".s", pid + ".s");
-      b.connect("ptu_" + s + ".rates", pid + ".v_cam");
-    }
-    b.connect("pid_" + s + "_pan.v_u", "mux_" + s + ".a");
-    b.connect("pid_" + s + "_tilt.v_u", "mux_" + s + ".b");
-    b.connect("mux_" + s + ".y", "ptu_" + s + "_delay.u");
-    b.connect("tracker.distance", "zf_" + s + ".distance");
+    b.connect("cam_" + s + ".frame", p.frame);
+    for (const auto& to : p.angles) b.connect("ptu_" + s + ".angles", to);
+    for (const auto& to : p.focal_length) b.connect("zoom_" + s + ".focal_length", to);
+    for (const auto& to : p.rates) b.connect("ptu_" + s + ".rates", to);
+    b.connect(p.rate_command, "ptu_" + s + "_delay.u");
+    b.connect(ctl.distance, "zf_" + s + ".distance");
     b.connect("zf_" + s + ".focal_length_command", "zoom_" + s + ".focal_length_command");
     b.connect("zf_" + s + ".focus_command", "focus_" + s + ".focus_command");
   }

@@ -14,6 +14,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -22,6 +23,7 @@
 #include "estimation/kmeans/stereo_tracker_block.hpp"
 #include "model/config/yaml_config.hpp"
 #include "model/diagram.hpp"
+#include "model/diagram_builder.hpp"
 #include "model/plants/focus_mechanism.hpp"
 #include "model/plants/ptu_velocity_unit.hpp"
 #include "model/plants/zoom_lens.hpp"
@@ -94,6 +96,42 @@ struct OikeScene {
 
 /// Pan and tilt [rad] that put the point p_W on camera i's optical axis.
 [[nodiscard]] Eigen::Vector2d aim_at(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& p_W);
+
+/// The inputs Oike et al.'s discrete controller needs and the outputs it drives, per camera
+/// (index 0 left, 1 right): "block.port" names a boundary connects (simulation: render blocks
+/// and PTU plants; hardware: exported inputs and outputs bound to devices).
+struct OikeControllerPorts {
+  struct Camera {
+    std::string frame;                      ///< BGR frame, HxW (tracker.frame_<side>)
+    std::vector<std::string> angles;        ///< PTU (pan, tilt) [rad] at the exposure
+    std::vector<std::string> rates;         ///< PTU (pan, tilt) rates [rad/s], v_cam of eq. (14)
+    std::vector<std::string> focal_length;  ///< current focal length [m] (1)
+    std::string rate_command;               ///< (pan, tilt) PTU rate command [rad/s], eq. (18)
+  };
+  std::array<Camera, 2> cameras;
+  std::string distance;  ///< stereo distance (left, right) [m] for the zoom/focus control
+};
+
+/// The stereo tracker's parameters for `config`: both cameras' geometry (centre(i), pixel
+/// pitch, image size), the frame period and `method`. The initialisation (box per camera) is
+/// the caller's: it is what differs between simulation and hardware.
+[[nodiscard]] estimation::kmeans::StereoTrackerParams oike_tracker_params(const OikeSystemConfig& config,
+                                                                          estimation::kmeans::CouplingMethod method);
+
+/// Camera i's initialisation box when it looks straight at the target centre p0_W (the target
+/// on its optical axis, the lens at the zoom's initial focal length f0): the target's projected
+/// extent, box_scale * (f0 / delta) * semi_axis / |p0_W - centre(i)| either side of the image
+/// centre (cx, cy), rounded to pixels.
+[[nodiscard]] cv::Rect oike_initial_box(const OikeSystemConfig& config, const OikeScene& scene,
+                                        const Eigen::Vector3d& p0_W, int i);
+
+/// Adds Oike et al.'s discrete controller to `b` and wires it: "tracker" (StereoTrackerBlock
+/// with `tracker`, Sec. 3-4), per camera s = left/right "angle_s" (pixel -> angle,
+/// TargetAngleOffset), "pid_s_pan" / "pid_s_tilt" (eq. 14-18) and "mux_s" (the PTU command).
+/// The ONE wiring both build_oike_diagram and the hardware run use; the boundary connects the
+/// returned ports. @throws std::invalid_argument from the blocks' parameter checks.
+[[nodiscard]] OikeControllerPorts add_oike_controller(model::DiagramBuilder& b, const OikeSystemConfig& config,
+                                                      const estimation::kmeans::StereoTrackerParams& tracker);
 
 /// The assembled diagram for one run.
 struct OikeDiagram {

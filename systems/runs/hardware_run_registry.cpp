@@ -14,6 +14,7 @@ std::unique_ptr<HardwareRun> load_hardware_run(const std::string& config_path) {
       {"servo_step", make_servo_step_run},
       {"pan_tilt_velocity", make_pan_tilt_velocity_run},
       {"zhao2011", make_zhao2011_run},
+      {"oike2007", make_oike2007_run},
   };
   auto doc = model::config::ConfigDocument::load_file(config_path);
   const auto root = doc.root();

@@ -1,0 +1,520 @@
+// `saccade run` kind oike2007: Oike et al.'s discrete blocks (the stereo K-means tracker with the
+// relaxed epipolar constraint, Methods 1/2/3; the pixel -> angle conversion; the per-axis PID
+// velocity law, eq. 14-18) in the fixed-rate loop at the frame rate, against a left/right
+// camera set (one CameraSetDevice) and two velocity-commanded pan-tilt units (one per camera),
+// through the safety supervisor.
+//
+//   run: oike2007
+//   duration_s: 10.0
+//   system: ../oike2007/pendulum.yaml        the Oike config (oike_system.hpp): camera geometry,
+//                                            tracker, PID gains, frame rate, initial focal length
+//   method: 3                                coupling Method 1 | 2 | 3 (Sec. 4)
+//   cameras:                                 exactly left and right, any URIs
+//     - {name: left, uri: "sim:left"}        (hw/camera/camera_uri.hpp)
+//   camera_set: {policy: reuse_last | fail, max_stale_cycles: 0, first_frame_timeout_s: 2}  optional
+//   pan_tilt: {left: "ptu:/dev/ttyUSB0", right: "ptu:/dev/ttyUSB1"}   velocity mode
+//   initial_boxes: {left: [x, y, w, h], right: [x, y, w, h]}   px, the trackers' first-frame
+//                                            boxes; required without `world:`, derived from
+//                                            the world (the target at t = 0) with it
+//   world: {...}                             only for sim: cameras (simulated_world_config.hpp);
+//                                            platforms ptu_left / ptu_right, both devsim+ptu:
+//   status_line: true
+//   loop: {...}                              hw/loop_config.hpp (period = 1 / frame_rate)
+//   safety: {limit_action, stale_timeout_s, reaction_time_s, pan: {...}, tilt: {...}}
+//                                            velocity-mode supervisor, the same limits for
+//                                            both units
+//
+// The controller is wired by oike2007::add_oike_controller, the function build_oike_diagram
+// uses for the simulation; only the boundary differs. Here the render blocks become the camera
+// set (exported frame inputs left / right), each PTU plant becomes a unit (its state angle ->
+// exported input angle_<side>, rate -> rate_<side>; exported output rate_command_<side> -> its
+// rate_command), and the zoom lens is a constant: the FV-PTZ zoom and focus motors have no
+// driver in hw/, so the focal length is held at the config's zoom.initial_focal_length and the
+// zoom/focus controller is not part of this diagram (docs/oike-hardware-run.md).
+//
+// Against a simulated world the run points each simulated unit at the target's position at
+// t = 0 before anything starts (the simulation's initial angles, aim_at), derives each
+// tracker's box from the target's projection there (oike_initial_box), and sets the scene's
+// epoch just before the devices start. Writes run.log (crash-safe, every cycle's exported
+// inputs and outputs), log.csv, loop_stats.json, summary.md/json.
+#include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "hw/camera/camera_set_device.hpp"
+#include "hw/camera/camera_uri.hpp"
+#include "hw/clock.hpp"
+#include "hw/devsim/devsim_pan_tilt.hpp"
+#include "hw/devsim/ptu_simulator.hpp"
+#include "hw/fixed_rate_loop.hpp"
+#include "hw/pan_tilt_loop_device.hpp"
+#include "hw/pan_tilt_uri.hpp"
+#include "hw/runlog/loop_run_log.hpp"
+#include "hw/safety/halt_guard.hpp"
+#include "hw/safety/safety_supervisor.hpp"
+#include "hw/signal_stop.hpp"
+#include "model/diagram_builder.hpp"
+#include "model/primitives/sources.hpp"
+#include "systems/oike2007/oike_system.hpp"
+#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/run_kinds.hpp"
+#include "systems/runs/run_status_line.hpp"
+#include "systems/runs/simulated_world_config.hpp"
+#include "systems/summary.hpp"
+
+namespace saccade::systems {
+
+namespace {
+
+using model::config::ConfigNode;
+namespace safety = hw::safety;
+namespace oike = oike2007;
+
+constexpr const char* kCameras = "cameras";
+constexpr std::array<const char*, 2> kSide = {"left", "right"};
+constexpr std::array<const char*, 2> kUnit = {"ptu_left", "ptu_right"};
+
+/// Preallocated per-cycle rows, and the atomics the status line reads.
+class TrackingLog final : public hw::CycleObserver {
+ public:
+  struct Row {
+    double t, scene_t;
+    std::array<double, 2> angle_l, angle_r, command_l, command_r, centre_l, centre_r, reliability, status, distance;
+    double weight, constrained, max_skew, stale, wake, exec;
+  };
+  TrackingLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
+              hw::Nanoseconds period, std::shared_ptr<const hw::sim::SimulatedWorld> world)
+      : centre_{d.output_locator("tracker.centre_left"), d.output_locator("tracker.centre_right")},
+        reliability_(d.output_locator("tracker.reliability")),
+        weight_(d.output_locator("tracker.weight")),
+        constrained_(d.output_locator("tracker.constrained")),
+        status_(d.output_locator("tracker.status")),
+        distance_(d.output_locator("tracker.distance")),
+        angle_(unit.state_index("angle")),
+        command_(unit.command_index("rate_command")),
+        skew_(cams.state_index("max_skew")),
+        stale_(cams.state_index("stale_count")),
+        period_(period),
+        world_(std::move(world)) {
+    rows_.reserve(capacity);
+  }
+
+  void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx,
+                const std::vector<hw::LoopDevice*>& devices) noexcept override {
+    const hw::LoopDevice& cams = *devices[0];
+    if (previous_slot_ >= 0) {
+      const long long err = std::llabs(((r.wake - previous_wake_) - (r.slot - previous_slot_) * period_).count());
+      long long seen = max_period_error_.load();
+      while (err > seen && !max_period_error_.compare_exchange_weak(seen, err)) {
+      }
+    }
+    previous_slot_ = r.slot;
+    previous_wake_ = r.wake;
+    cycles_.fetch_add(1);
+    if (r.overrun) overruns_.fetch_add(1);
+    t_.store(r.t);
+    const Eigen::VectorXd& rel = ctx.output(reliability_).vector;
+    const double w = ctx.output(weight_).vector[0];
+    const Eigen::VectorXd& status = ctx.output(status_).vector;
+    reliability_l_.store(rel[0]);
+    reliability_r_.store(rel[1]);
+    weight_now_.store(w);
+    lost_.store(status[0] != 0.0 || status[1] != 0.0);
+    if (rows_.size() == rows_.capacity()) return;
+    auto pair = [](const Eigen::VectorXd& v) { return std::array<double, 2>{v[0], v[1]}; };
+    Row row{};
+    row.t = r.t;
+    row.scene_t = world_ ? world_->scene_time(r.deadline) : std::nan("");
+    row.angle_l = pair(devices[1]->state_value(angle_));
+    row.angle_r = pair(devices[2]->state_value(angle_));
+    row.command_l = pair(devices[1]->command_value(command_));
+    row.command_r = pair(devices[2]->command_value(command_));
+    row.centre_l = pair(ctx.output(centre_[0]).vector);
+    row.centre_r = pair(ctx.output(centre_[1]).vector);
+    row.reliability = pair(rel);
+    row.status = pair(status);
+    row.distance = pair(ctx.output(distance_).vector);
+    row.weight = w;
+    row.constrained = ctx.output(constrained_).vector[0];
+    row.max_skew = cams.state_value(skew_)[0];
+    row.stale = cams.state_value(stale_)[0];
+    row.wake = 1e-9 * static_cast<double>((r.wake - r.deadline).count());
+    row.exec = 1e-9 * static_cast<double>((r.end - r.wake).count());
+    rows_.push_back(row);
+  }
+
+  [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
+  [[nodiscard]] long long cycles() const { return cycles_.load(); }
+  [[nodiscard]] long long overruns() const { return overruns_.load(); }
+  [[nodiscard]] double t() const { return t_.load(); }
+  [[nodiscard]] double reliability(int i) const { return i == 0 ? reliability_l_.load() : reliability_r_.load(); }
+  [[nodiscard]] double weight() const { return weight_now_.load(); }
+  [[nodiscard]] bool lost() const { return lost_.load(); }
+  double take_max_period_error() { return 1e-9 * static_cast<double>(max_period_error_.exchange(0)); }
+
+ private:
+  std::array<model::PortLocator, 2> centre_;
+  model::PortLocator reliability_, weight_, constrained_, status_, distance_;
+  int angle_, command_, skew_, stale_;
+  hw::Nanoseconds period_;
+  std::shared_ptr<const hw::sim::SimulatedWorld> world_;
+  std::vector<Row> rows_;
+  long long previous_slot_ = -1;
+  hw::Nanoseconds previous_wake_{0};
+  std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
+  std::atomic<double> t_{0.0}, reliability_l_{0.0}, reliability_r_{0.0}, weight_now_{0.0};
+  std::atomic<bool> lost_{false};
+};
+
+/// Forwards each cycle to two observers (the in-memory log and the crash-safe run log).
+class ObserverPair final : public hw::CycleObserver {
+ public:
+  ObserverPair(hw::CycleObserver* a, hw::CycleObserver* b) : a_(a), b_(b) {}
+  void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx, const std::vector<hw::LoopDevice*>& d) noexcept override {
+    a_->on_cycle(r, ctx, d);
+    b_->on_cycle(r, ctx, d);
+  }
+
+ private:
+  hw::CycleObserver* a_;
+  hw::CycleObserver* b_;
+};
+
+class Oike2007HardwareRun final : public HardwareRun {
+ public:
+  explicit Oike2007HardwareRun(const ConfigNode& root)
+      : duration_(root.get<double>("duration_s")),
+        status_line_(root.get_or<bool>("status_line", true)),
+        loop_(hw::LoopConfig::from_yaml(root.child("loop"))) {
+    if (!(duration_ > 0.0)) root.fail("duration_s", "must be > 0");
+    {
+      const std::string file = root.resolve_path(root.get<std::string>("system"));
+      const auto doc = model::config::ConfigDocument::load_file(file);
+      system_ = oike::OikeSystemConfig::from_yaml(doc.root());
+    }
+    const int method = root.get_or<int>("method", 3);
+    if (method < 1 || method > 3) root.fail("method", "must be 1, 2 or 3 (Oike et al. Sec. 4)");
+    method_ = static_cast<estimation::kmeans::CouplingMethod>(method);
+    const double frame_period = 1.0 / system_.frame_rate;
+    if (std::abs(loop_.period - frame_period) > 1e-9) {
+      root.child("loop").fail("period", fmt::format("must be the frame period 1 / frame_rate = {:.17g} s (got {:.17g} s)",
+                                                    frame_period, loop_.period));
+    }
+    read_cameras(root);
+    {
+      const ConfigNode p = root.child("pan_tilt");
+      for (int i = 0; i < 2; ++i) pan_tilt_[static_cast<size_t>(i)] = p.get<std::string>(kSide[static_cast<size_t>(i)]);
+    }
+    if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);
+    bool any_sim = false;
+    for (const auto& c : cameras_) any_sim = any_sim || c.uri.rfind("sim:", 0) == 0;
+    if (any_sim && !world_) root.fail("cameras", "sim: cameras need a `world:` section");
+
+    const ConfigNode s = root.child("safety");
+    const auto pan = safety::AxisLimits::from_yaml(s.child("pan"));
+    const auto tilt = safety::AxisLimits::from_yaml(s.child("tilt"));
+    for (int i = 0; i < 2; ++i) {
+      const auto one = safety::SafetyConfig::for_pan_tilt(kUnit[static_cast<size_t>(i)], safety::CommandKind::kVelocity, pan, tilt);
+      for (safety::SupervisedAxis a : one.axes) {
+        a.name = fmt::format("{} {}", kUnit[static_cast<size_t>(i)], a.name);
+        safety_.axes.push_back(std::move(a));
+      }
+    }
+    safety_.command_kind = safety::CommandKind::kVelocity;
+    safety_.read_policy(s);
+    for (auto& rule : safety::SafetySupervisor::guard_rules(safety_)) loop_.guard.push_back(std::move(rule));
+    for (int i = 0; i < 2; ++i) {
+      // Both units state "angle" and "rate" and take "rate_command": bind them by side.
+      const std::string side = kSide[static_cast<size_t>(i)];
+      loop_.bindings.push_back({kUnit[static_cast<size_t>(i)],
+                                {{"angle", "angle_" + side}, {"rate", "rate_" + side}},
+                                {{"rate_command", "rate_command_" + side}}});
+    }
+    // The URIs are checked now (scheme, keys, velocity mode) so a typo fails before anything opens.
+    const ConfigNode p = root.child("pan_tilt");
+    for (int i = 0; i < 2; ++i) {
+      const char* side = kSide[static_cast<size_t>(i)];
+      try {
+        auto probe = hw::make_pan_tilt(pan_tilt_[static_cast<size_t>(i)], kUnit[static_cast<size_t>(i)]);
+        if (probe->mode() != hw::PanTiltMode::kVelocity) p.fail(side, "oike2007 needs a velocity-mode unit (Oike et al. Sec. 5)");
+        if (world_ && dynamic_cast<hw::devsim::DevsimPanTilt*>(probe.get()) == nullptr) {
+          p.fail(side, "sim: cameras need a simulated unit (devsim+ptu:) to know where they look");
+        }
+      } catch (const std::invalid_argument& e) {
+        p.fail(side, e.what());
+      }
+    }
+    read_initial_boxes(root);
+  }
+
+  std::shared_ptr<const model::Diagram> diagram() const override {
+    estimation::kmeans::StereoTrackerParams tp = oike::oike_tracker_params(system_, method_);
+    for (size_t i = 0; i < 2; ++i) {
+      auto& init = tp.initialisation[i];
+      init.mode = estimation::kmeans::TrackerInitialisation::Mode::kBox;
+      init.box_target_centres = system_.box_target_centres;
+      init.box = boxes_[i];
+    }
+    model::DiagramBuilder b;
+    // The hardware boundary around the shared controller: frames, angles and rates are device
+    // states, the focal length is held (no zoom driver), the rate commands go to the units.
+    for (size_t i = 0; i < 2; ++i) {
+      b.add<model::ConstantSource>(fmt::format("focal_length_{}", kSide[i]),
+                                   Eigen::VectorXd::Constant(1, system_.zoom.initial_focal_length), "m");
+    }
+    const oike::OikeControllerPorts ctl = oike::add_oike_controller(b, system_, tp);
+    for (size_t i = 0; i < 2; ++i) {
+      const std::string side = kSide[i];
+      const auto& p = ctl.cameras[i];
+      b.export_input(side, p.frame);
+      for (const auto& to : p.angles) b.export_input("angle_" + side, to);
+      for (const auto& to : p.rates) b.export_input("rate_" + side, to);
+      for (const auto& to : p.focal_length) b.connect("focal_length_" + side + ".y", to);
+      b.export_output("rate_command_" + side, p.rate_command);
+      b.export_output("centre_" + side, "tracker.centre_" + side);
+    }
+    // The tracking state, so run.log records it.
+    for (const char* out : {"reliability", "weight", "constrained", "status", "target"}) {
+      b.export_output(out, fmt::format("tracker.{}", out));
+    }
+    b.export_output("distance", ctl.distance);
+    return b.build();
+  }
+
+  void run(const std::filesystem::path& out, std::optional<double> duration) const override {
+    const double seconds = duration.value_or(duration_);
+    const auto diagram = this->diagram();
+    const auto& pan = safety_.axes[0].limits;
+    const auto& tilt = safety_.axes[1].limits;
+    const hw::PanTiltLimits host{pan.position_min, pan.position_max, tilt.position_min, tilt.position_max,
+                                 pan.velocity_max, tilt.velocity_max};
+    std::array<std::unique_ptr<hw::PanTiltLoopDevice>, 2> units;
+    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], host);
+    safety::HaltGuard halt_guard({units[0].get(), units[1].get()});
+    hw::SteadyClock clock(hw::from_seconds(loop_.spin_margin));
+
+    // OpenCV serial with sim: cameras: the render threads are the parallelism (zhao2011_run.cpp).
+    struct OpenCvThreads {
+      int saved = cv::getNumThreads();
+      explicit OpenCvThreads(bool serial) {
+        if (serial) cv::setNumThreads(1);
+      }
+      ~OpenCvThreads() { cv::setNumThreads(saved); }
+    } opencv_threads(world_.has_value());
+    std::shared_ptr<const hw::sim::SimulatedWorld> world;
+    if (world_) {
+      PlatformAngleMap platforms;
+      for (size_t i = 0; i < 2; ++i) {
+        auto* sim_unit = dynamic_cast<hw::devsim::DevsimPanTilt*>(&units[i]->unit());
+        if (!sim_unit) throw std::runtime_error("oike2007: sim: cameras need devsim+ptu: units");
+        place_simulated_unit(*sim_unit, static_cast<int>(i));
+        platforms[kUnit[i]] = sim_unit->true_angles();
+      }
+      world = build_simulated_world(*world_, platforms, seconds + 1.0, clock.now());
+    }
+    auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, cameras_, clock, camera_options_, world);
+
+    hw::FixedRateLoop loop(diagram, {cams.get(), units[0].get(), units[1].get()}, clock, loop_);
+    auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
+    safety::SafetySupervisor& supervisor = *owned;
+    loop.add_filter(std::move(owned));
+    hw::SignalStop signals;
+    loop.set_stop_flag(&hw::SignalStop::flag());
+    try {
+      loop.configure();
+      // The scene starts with the devices: the cameras' first frames depict t = 0, the
+      // instant the trackers' boxes were derived for.
+      if (world) world->set_epoch(clock.now());
+      loop.activate();
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("oike2007: cannot start: {} (nothing was moved)", e.what()));
+    }
+    TrackingLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, *diagram, *cams, *units[0], loop.period(),
+                    world);
+    hw::runlog::LoopRunLog run_log((out / "run.log").string(), *diagram);
+    ObserverPair observers(&log, &run_log);
+    loop.set_observer(&observers);
+    RunStatusLine status(status_line_, [&log, &supervisor, seconds, last = std::chrono::steady_clock::now(),
+                                        last_cycles = 0LL]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      const long long cycles = log.cycles();
+      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
+      last = now;
+      last_cycles = cycles;
+      return fmt::format("  t {:6.2f}/{:.1f} s | {:5.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | {} R_l {:.2f} R_r {:.2f} w {:.2f} | {}",
+                         log.t(), seconds, rate, 1e3 * log.take_max_period_error(), log.overruns(),
+                         log.lost() ? "LOST    " : "tracking", log.reliability(0), log.reliability(1), log.weight(),
+                         safety::to_string(supervisor.state()));
+    });
+    const hw::LoopResult result = loop.run_for(seconds);
+    status.stop();
+
+    write_log_csv(out, log);
+    hw::write_loop_stats_json(loop.stats(), (out / "loop_stats.json").string());
+    fmt::print("{}\n", hw::format_loop_stats(loop.stats()));
+    const hw::camera::FrameSet& set = cams->frame_set();
+    long long tracked = 0;
+    for (const auto& r : log.rows()) tracked += (r.status[0] == 0.0 && r.status[1] == 0.0) ? 1 : 0;
+
+    Summary summary;
+    summary.title = "Oike et al. 2007 binocular K-means tracking in the fixed-rate loop";
+    summary.figures["method"] = static_cast<int>(method_);
+    summary.figures["pan_tilt"] = {{"left", pan_tilt_[0]}, {"right", pan_tilt_[1]}};
+    nlohmann::json cam_uris;
+    for (const auto& c : cameras_) cam_uris[c.name] = c.uri;
+    summary.figures["cameras"] = cam_uris;
+    summary.figures["initial_boxes"] = {{"left", {boxes_[0].x, boxes_[0].y, boxes_[0].width, boxes_[0].height}},
+                                        {"right", {boxes_[1].x, boxes_[1].y, boxes_[1].width, boxes_[1].height}}};
+    summary.figures["focal_length_m"] = system_.zoom.initial_focal_length;
+    summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
+    summary.figures["stop_message"] = result.message;
+    summary.figures["cycles"] = static_cast<long long>(log.rows().size());
+    summary.figures["cycles_both_tracking"] = tracked;
+    summary.figures["run_log_records"] = run_log.records();
+    summary.figures["camera_set"] = {{"reads", set.cycles()},
+                                     {"reads_with_stale_frames", set.stale_cycles()},
+                                     {"worst_skew_s", hw::to_seconds(set.worst_skew())}};
+    const safety::SafetyCounters& c = supervisor.counters();
+    summary.figures["supervisor"] = {{"state", std::string(safety::to_string(supervisor.state()))},
+                                     {"fault", std::string(supervisor.fault_message())},
+                                     {"velocity_clamps", c.velocity_clamps},
+                                     {"acceleration_clamps", c.acceleration_clamps},
+                                     {"braking_limited", c.braking_limited},
+                                     {"stale_cycles", c.stale_cycles},
+                                     {"trips", c.trips}};
+    summary.notes.push_back("log.csv: both units' measured angles and supervised rate commands, both trackers' centres, "
+                            "reliabilities (eq. 10), the weight w (eq. 13) and constrained camera, the stereo distance, "
+                            "the camera set's skew and stale count and the loop timing per cycle; scene_time is the "
+                            "simulated world's time at the cycle's deadline (NaN without a world).");
+    summary.notes.push_back("Zoom and focus are held at the config's initial focal length: the FV-PTZ zoom/focus motors "
+                            "have no driver in hw/.");
+    write_summary(summary, out);
+    if (supervisor.faulted()) {
+      fmt::print(stderr, "SAFETY FAULT (latched): {}\n  The units were halted; fix the cause before the next run.\n",
+                 supervisor.fault_message());
+    }
+    if (result.safe_stop()) {
+      throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason),
+                                           result.t, result.device, result.message));
+    }
+  }
+
+ private:
+  static void write_log_csv(const std::filesystem::path& out, const TrackingLog& log) {
+    std::string csv =
+        "t,scene_time,angle_left_pan,angle_left_tilt,angle_right_pan,angle_right_tilt,command_left_pan,command_left_tilt,"
+        "command_right_pan,command_right_tilt,centre_left_u,centre_left_v,centre_right_u,centre_right_v,reliability_left,"
+        "reliability_right,weight,constrained,status_left,status_right,distance_left,distance_right,max_skew_s,stale_cameras,"
+        "wake_latency_s,execution_s\n";
+    for (const auto& r : log.rows()) {
+      csv += fmt::format("{:.6f},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},"
+                         "{:.4f},{},{},{},{:.4f},{:.4f},{:.3e},{},{:.3e},{:.3e}\n",
+                         r.t, r.scene_t, r.angle_l[0], r.angle_l[1], r.angle_r[0], r.angle_r[1], r.command_l[0], r.command_l[1],
+                         r.command_r[0], r.command_r[1], r.centre_l[0], r.centre_l[1], r.centre_r[0], r.centre_r[1],
+                         r.reliability[0], r.reliability[1], r.weight, r.constrained, r.status[0], r.status[1], r.distance[0],
+                         r.distance[1], r.max_skew, r.stale, r.wake, r.exec);
+    }
+    write_file_atomically(out / "log.csv", csv);
+  }
+
+  // Points simulated unit i at the world target's position at t = 0 (the initial angles the
+  // simulation gives its PTU plants), in the simulator's own positions.
+  void place_simulated_unit(hw::devsim::DevsimPanTilt& unit, int i) const {
+    auto* ptu = dynamic_cast<hw::devsim::PtuSimulator*>(&unit.simulator());
+    if (!ptu) throw std::runtime_error(fmt::format("oike2007: {} must be a devsim+ptu: unit", kUnit[static_cast<size_t>(i)]));
+    const Eigen::Vector2d q0 = start_angles_[static_cast<size_t>(i)];
+    // pan_tilt_uri.cpp builds devsim+ptu: with the default PtuSimConfig: its resolution
+    // [arc-seconds per position] converts.
+    const hw::devsim::PtuSimConfig sim;
+    constexpr double kArcsec = std::numbers::pi / (180.0 * 3600.0);
+    ptu->set_position(q0[0] / (sim.pan_resolution * kArcsec), q0[1] / (sim.tilt_resolution * kArcsec));
+  }
+
+  void read_cameras(const ConfigNode& root) {
+    for (const ConfigNode& c : root.children("cameras")) cameras_.push_back({c.get<std::string>("name"), c.get<std::string>("uri")});
+    for (const char* side : kSide) {
+      int found = 0;
+      for (const auto& c : cameras_) found += c.name == side ? 1 : 0;
+      if (found != 1 || cameras_.size() != 2) root.fail("cameras", "must name exactly left and right (Oike et al.'s two FV-PTZ cameras)");
+    }
+    for (const auto& c : cameras_) {
+      try {
+        (void)hw::camera::parse_camera_uri(c.uri);
+      } catch (const std::invalid_argument& e) {
+        root.fail("cameras", fmt::format("camera '{}': {}", c.name, e.what()));
+      }
+    }
+    if (const auto s = root.optional_child("camera_set")) {
+      const std::string policy = s->get_or<std::string>("policy", "reuse_last");
+      if (policy == "reuse_last") {
+        camera_options_.policy = hw::camera::MissingFramePolicy::kReuseLast;
+      } else if (policy == "fail") {
+        camera_options_.policy = hw::camera::MissingFramePolicy::kFail;
+      } else {
+        s->fail("policy", "must be reuse_last or fail");
+      }
+      camera_options_.max_stale_cycles = s->get_or<int>("max_stale_cycles", 0);
+      if (camera_options_.max_stale_cycles < 0) s->fail("max_stale_cycles", "must be >= 0");
+      const double timeout = s->get_or<double>("first_frame_timeout_s", 2.0);
+      if (!(timeout >= 0.0)) s->fail("first_frame_timeout_s", "must be >= 0");
+      camera_options_.first_frame_timeout = std::chrono::milliseconds(std::llround(timeout * 1e3));
+    }
+  }
+
+  // The trackers' first-frame boxes: from the config, or from the world (the target's
+  // projected extent at t = 0 with the units pointed at it, as build_oike_diagram does).
+  void read_initial_boxes(const ConfigNode& root) {
+    if (world_) {
+      const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
+      const oike::OikeSystemConfig wc = oike::OikeSystemConfig::from_yaml(doc.root());
+      const oike::OikeScene scene = oike::OikeScene::from_yaml(doc.root().child("scene"), duration_);
+      const Eigen::Vector3d p0 = scene.trajectory->at(0.0).p_W;
+      for (int i = 0; i < 2; ++i) {
+        start_angles_[static_cast<size_t>(i)] = oike::aim_at(wc.centre(i), p0);
+        boxes_[static_cast<size_t>(i)] = oike::oike_initial_box(wc, scene, p0, i);
+      }
+    }
+    const auto b = root.optional_child("initial_boxes");
+    if (!b) {
+      if (!world_) {
+        root.fail("initial_boxes", "is required without a `world:` section: the trackers start from a box per camera "
+                                   "({left: [x, y, width, height], right: [...]}, pixels in the first frame)");
+      }
+      return;
+    }
+    for (size_t i = 0; i < 2; ++i) {
+      const auto v = b->get_numbers(kSide[i], 4);
+      const cv::Rect r(static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3]));
+      if (r.width < 2 || r.height < 2 || r.x < 0 || r.y < 0 || r.x + r.width > system_.camera.width ||
+          r.y + r.height > system_.camera.height) {
+        b->fail(kSide[i], fmt::format("box [{}, {}, {}, {}] must lie inside the {} x {} image and be at least 2 x 2 px", r.x, r.y,
+                                      r.width, r.height, system_.camera.width, system_.camera.height));
+      }
+      boxes_[i] = r;
+    }
+  }
+
+  double duration_;
+  bool status_line_;
+  hw::LoopConfig loop_;
+  oike::OikeSystemConfig system_;
+  estimation::kmeans::CouplingMethod method_ = estimation::kmeans::CouplingMethod::kRelativeReliability;
+  std::vector<hw::camera::CameraSpec> cameras_;
+  hw::camera::CameraSetOptions camera_options_;
+  std::array<std::string, 2> pan_tilt_;
+  std::optional<WorldConfig> world_;
+  std::array<cv::Rect, 2> boxes_;
+  std::array<Eigen::Vector2d, 2> start_angles_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  safety::SafetyConfig safety_;
+};
+
+}  // namespace
+
+std::unique_ptr<HardwareRun> make_oike2007_run(const ConfigNode& root) { return std::make_unique<Oike2007HardwareRun>(root); }
+
+}  // namespace saccade::systems

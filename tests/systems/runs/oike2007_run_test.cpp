@@ -1,0 +1,296 @@
+// `saccade run` kind oike2007: the shipped configs load; a short wall-clock run of the
+// simulated-hardware config (two sim: cameras, two devsim+ptu units through the real PTU
+// driver) keeps the pendulum target in both images (checked against the trajectory's own
+// position projected by hand through the logged angles; loose bounds, no timing); a missing
+// camera file and a missing PTU port are named and nothing moves; config errors name the key;
+// the simulated diagram and the hardware diagram share the controller wiring.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <typeinfo>
+
+#include "model/config/yaml_config.hpp"
+#include "systems/oike2007/oike_system.hpp"
+#include "systems/runs/hardware_run.hpp"
+
+namespace saccade::systems {
+namespace {
+
+const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
+const std::string kHw = kSrc + "/configs/hw/";
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("saccade_oike_run_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A shipped config with its relative paths made absolute and the status line off.
+std::string shipped(const std::string& name) {
+  std::string text = read(kHw + name);
+  text = std::regex_replace(text, std::regex("\\.\\./oike2007/"), kSrc + "/configs/oike2007/");
+  return std::regex_replace(text, std::regex("status_line: true"), "status_line: false");
+}
+
+std::filesystem::path write_config(const std::filesystem::path& dir, const std::string& text) {
+  const auto path = dir / "run.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// log.csv as columns by header name.
+std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& p) {
+  std::istringstream in(read(p));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(line);
+    std::string n;
+    while (std::getline(h, n, ',')) names.push_back(n);
+  }
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::string v;
+    for (size_t k = 0; k < names.size() && std::getline(f, v, ','); ++k) cols[names[k]].push_back(std::stod(v));
+  }
+  return cols;
+}
+
+// Pinhole projection of p_W into an FV-PTZ camera at `centre` turned by (pan, tilt):
+// R_BC = R_y(pan) R_x(tilt) (x right, y down, z forward; positive pan turns right, positive
+// tilt up), p_C = R_BC^T (p_W - centre), u = cx + (f/delta) x/z, v = cy + (f/delta) y/z.
+Eigen::Vector2d project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& centre, double pan, double tilt, double f_px,
+                        double cx, double cy) {
+  const double cp = std::cos(pan), sp = std::sin(pan), ct = std::cos(tilt), st = std::sin(tilt);
+  Eigen::Matrix3d ry, rx;
+  ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+  rx << 1, 0, 0, 0, ct, -st, 0, st, ct;
+  const Eigen::Vector3d p_C = (ry * rx).transpose() * (p_W - centre);
+  return {cx + f_px * p_C.x() / p_C.z(), cy + f_px * p_C.y() / p_C.z()};
+}
+
+TEST(Oike2007Run, ShippedConfigsLoad) {
+  for (const char* name : {"oike2007_sim.yaml", "oike2007.yaml"}) {
+    EXPECT_NO_THROW(load_hardware_run(kHw + name)) << name;
+  }
+}
+
+TEST(Oike2007Run, SimulatedRunKeepsThePendulumInBothImages) {
+  const auto dir = scratch("sim");
+  // The shipped config, on a copy of pendulum.yaml rendered without motion blur and defocus:
+  // with them, two 640 x 480 renders per frame period do not keep up on a small loaded
+  // machine, and frames arriving 2-3 periods late destabilise the PID loop (see
+  // docs/oike-hardware-run.md). Scene, camera, tracker and gains are the file's.
+  std::string world = read(kSrc + "/configs/oike2007/pendulum.yaml");
+  world = std::regex_replace(world, std::regex("render:\\n  max_subsamples: 8\\n  subsample_pixels: 2.0\\n"),
+                             "render:\n  max_subsamples: 1\n  motion_blur: false\n  defocus: false\n");
+  ASSERT_NE(world.find("motion_blur: false"), std::string::npos);
+  std::ofstream(dir / "pendulum.yaml") << world;
+  const std::string text =
+      std::regex_replace(shipped("oike2007_sim.yaml"), std::regex(kSrc + "/configs/oike2007/pendulum.yaml"), (dir / "pendulum.yaml").string());
+  const auto run = load_hardware_run(write_config(dir, text).string());
+  ASSERT_NO_THROW(run->run(dir, 3.0));
+  for (const char* f : {"log.csv", "loop_stats.json", "summary.json", "run.log"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto summary = nlohmann::json::parse(read(dir / "summary.json"));
+  EXPECT_EQ(summary["stop_reason"], "completed") << summary.dump();
+  EXPECT_GT(summary["run_log_records"].get<long long>(), 0);
+
+  // The ground truth: the pendulum of configs/oike2007/pendulum.yaml at the logged scene time.
+  // Values by hand from that file: baseline 0.30 m, f0 = 12 mm, pitch 7.4 um, 640 x 480.
+  const auto doc = model::config::ConfigDocument::load_file(kSrc + "/configs/oike2007/pendulum.yaml");
+  const auto scene = oike2007::OikeScene::from_yaml(doc.root().child("scene"), 5.0);
+  const double f_px = 0.012 / 7.4e-6, cx = 319.5, cy = 239.5;
+  const Eigen::Vector3d centre[2] = {{-0.15, 0.0, 0.0}, {0.15, 0.0, 0.0}};
+  const char* side[2] = {"left", "right"};
+
+  const auto cols = read_csv(dir / "log.csv");
+  const size_t n = cols.at("t").size();
+  ASSERT_GT(n, 30u) << "at least a second of cycles";
+  std::vector<double> errors;
+  for (size_t k = 0; k < n; ++k) {
+    const double s = cols.at("scene_time")[k];
+    ASSERT_TRUE(std::isfinite(s));
+    const Eigen::Vector3d p = scene.trajectory->at(s).p_W;
+    for (int i = 0; i < 2; ++i) {
+      const std::string c = side[i];
+      const Eigen::Vector2d truth =
+          project(p, centre[i], cols.at("angle_" + c + "_pan")[k], cols.at("angle_" + c + "_tilt")[k], f_px, cx, cy);
+      // In the image, with a margin of the target's half-width (about 30 px at 4 m).
+      EXPECT_TRUE(truth.x() > 30 && truth.x() < 610 && truth.y() > 30 && truth.y() < 450)
+          << c << " t " << cols.at("t")[k] << ": " << truth.transpose();
+      if (k == 0) {
+        // The run pointed the unit at the target's t = 0 position: through the first angles
+        // read, it projects onto the image centre (to the PTU's resolution, 185 arc-seconds:
+        // 1.5 px per position at f0 / delta = 1622 px).
+        const Eigen::Vector2d start = project(scene.trajectory->at(0.0).p_W, centre[i], cols.at("angle_" + c + "_pan")[k],
+                                              cols.at("angle_" + c + "_tilt")[k], f_px, cx, cy);
+        EXPECT_LT((start - Eigen::Vector2d(cx, cy)).norm(), 3.0) << c;
+      }
+      const Eigen::Vector2d tracked(cols.at("centre_" + c + "_u")[k], cols.at("centre_" + c + "_v")[k]);
+      errors.push_back((tracked - truth).norm());
+    }
+  }
+  // The trackers follow the target (their centre is on the target, not somewhere in the scene).
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 40.0) << "median tracker error, px";
+  if (!HasFailure()) std::filesystem::remove_all(dir);  // kept for inspection otherwise
+}
+
+TEST(Oike2007Run, MissingCameraFileIsNamedAndNothingMoves) {
+  const auto dir = scratch("missing_camera");
+  const std::string text = std::regex_replace(shipped("oike2007_sim.yaml"), std::regex("uri: \"sim:left\""),
+                                              "uri: \"file:/nonexistent/saccade_left.avi\"");
+  const auto run = load_hardware_run(write_config(dir, text).string());
+  try {
+    run->run(dir, 0.5);
+    FAIL() << "must throw";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("camera 'left' (file:/nonexistent/saccade_left.avi)"), std::string::npos) << m;
+    EXPECT_NE(m.find("not found"), std::string::npos) << m;
+    EXPECT_NE(m.find("nothing was moved"), std::string::npos) << m;
+  }
+  // No cycle ran, so no command was written: the logs are opened only once every device is active.
+  EXPECT_FALSE(std::filesystem::exists(dir / "log.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.log"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Oike2007Run, MissingPtuPortIsNamedAndNothingMoves) {
+  const auto dir = scratch("missing_ptu");
+  // Cameras that open: two short 640 x 480 MJPG clips.
+  for (const char* c : {"left", "right"}) {
+    cv::VideoWriter w((dir / (std::string(c) + ".avi")).string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30.0,
+                      cv::Size(640, 480));
+    ASSERT_TRUE(w.isOpened());
+    for (int k = 0; k < 5; ++k) w.write(cv::Mat(480, 640, CV_8UC3, cv::Scalar(40 * k, 80, 120)));
+  }
+  std::string text = shipped("oike2007.yaml");
+  text = std::regex_replace(text, std::regex("v4l2:/dev/video0\\?width=640&height=480&fps=30"), "file:" + (dir / "left.avi").string());
+  text = std::regex_replace(text, std::regex("v4l2:/dev/video2\\?width=640&height=480&fps=30"), "file:" + (dir / "right.avi").string());
+  text = std::regex_replace(text, std::regex("ptu:/dev/ttyUSB0\\?baud=38400"), "devsim+ptu:");
+  text = std::regex_replace(text, std::regex("ptu:/dev/ttyUSB1"), "ptu:/dev/saccade_no_such_tty");
+  text = std::regex_replace(text, std::regex("  realtime:\\n    fifo_priority: 80\\n    lock_memory: true\\n"), "");
+  const auto run = load_hardware_run(write_config(dir, text).string());
+  try {
+    run->run(dir, 0.5);
+    FAIL() << "must throw";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("ptu_right"), std::string::npos) << m;
+    EXPECT_NE(m.find("/dev/saccade_no_such_tty"), std::string::npos) << m;
+    EXPECT_NE(m.find("nothing was moved"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "log.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.log"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Oike2007Run, ConfigErrorsNameTheKeyAndFile) {
+  const auto dir = scratch("bad");
+  auto expect_key = [&](const std::string& text, const std::string& key, const std::string& part) {
+    const auto path = write_config(dir, text);
+    try {
+      (void)load_hardware_run(path.string());
+      ADD_FAILURE() << "must throw for " << key;
+    } catch (const model::config::ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("key '" + key + "'"), std::string::npos) << m;
+      EXPECT_NE(m.find(path.string()), std::string::npos) << m;
+      EXPECT_NE(m.find(part), std::string::npos) << m;
+    }
+  };
+  const std::string hw = shipped("oike2007.yaml");
+  const std::string sim = shipped("oike2007_sim.yaml");
+  expect_key(std::regex_replace(hw, std::regex("initial_boxes:[^\\n]*\\n  left: [^\\n]*\\n  right: [^\\n]*\\n"), ""), "initial_boxes",
+             "is required without a `world:` section");
+  expect_key(std::regex_replace(hw, std::regex("right: \\[290, 185, 60, 110\\]"), "right: [600, 185, 60, 110]"),
+             "initial_boxes.right", "inside the 640 x 480 image");
+  expect_key(std::regex_replace(sim, std::regex("method: 3"), "method: 4"), "method", "1, 2 or 3");
+  expect_key(std::regex_replace(sim, std::regex("period: 0.03333333333333333"), "period: 0.01"), "loop.period",
+             "frame period");
+  expect_key(std::regex_replace(sim, std::regex("left: \"devsim\\+ptu:\""), "left: \"devsim+ptu:?mode=position\""),
+             "pan_tilt.left", "velocity-mode unit");
+  expect_key(std::regex_replace(sim, std::regex("right: \"devsim\\+ptu:\""), "right: \"ptu:/dev/ttyUSB1\""), "pan_tilt.right",
+             "simulated unit");
+  expect_key(std::regex_replace(sim, std::regex("name: right, uri"), "name: middle, uri"), "cameras", "exactly left and right");
+  std::filesystem::remove_all(dir);
+}
+
+// Every input of the controller blocks, as "block.input <- source": a controller block's
+// "block.port", or "boundary" for whatever the diagram's boundary feeds in.
+std::set<std::string> controller_wiring(const model::Diagram& d, const std::set<std::string>& controller) {
+  std::set<std::string> edges;
+  for (int b = 0; b < d.num_blocks(); ++b) {
+    if (!controller.count(d.block_name(b))) continue;
+    for (int k = 0; k < d.block(b).num_inputs(); ++k) {
+      const auto& src = d.source(b, k);
+      std::string from = "boundary";
+      if (src.exported_input < 0) {
+        const std::string name = d.output_name(src.output);
+        if (controller.count(name.substr(0, name.find('.')))) from = name;
+      }
+      edges.insert(d.block_name(b) + "." + d.block(b).input_ports()[static_cast<size_t>(k)].name + " <- " + from);
+    }
+  }
+  return edges;
+}
+
+TEST(Oike2007Run, SimulatedAndHardwareDiagramsShareTheControllerWiring) {
+  const auto doc = model::config::ConfigDocument::load_file(kSrc + "/configs/oike2007/pendulum.yaml");
+  const auto config = oike2007::OikeSystemConfig::from_yaml(doc.root());
+  const auto scene = oike2007::OikeScene::from_yaml(doc.root().child("scene"), 1.0);
+  const auto sim = oike2007::build_oike_diagram(config, scene, estimation::kmeans::CouplingMethod::kRelativeReliability).diagram;
+  const auto hw = load_hardware_run(kHw + "oike2007_sim.yaml")->diagram();
+
+  const std::set<std::string> controller = {"tracker",       "angle_left",    "angle_right",    "pid_left_pan", "pid_left_tilt",
+                                            "pid_right_pan", "pid_right_tilt", "mux_left",       "mux_right"};
+  // The controller of Oike et al. Fig. 6 / Sec. 5, by hand: the tracker's centre -> pixel to
+  // angle -> both axes' PIDs -> the mux; frames, angles, rates and focal lengths from outside.
+  std::set<std::string> expected;
+  for (const std::string s : {"left", "right"}) {
+    for (const char* in : {"frame_", "angles_", "focal_length_"}) expected.insert("tracker." + std::string(in) + s + " <- boundary");
+    expected.insert("angle_" + s + ".centre <- tracker.centre_" + s);
+    expected.insert("angle_" + s + ".focal_length <- boundary");
+    for (const std::string a : {"pan", "tilt"}) {
+      expected.insert("pid_" + s + "_" + a + ".s <- angle_" + s + ".s");
+      expected.insert("pid_" + s + "_" + a + ".v_cam <- boundary");
+    }
+    expected.insert("mux_" + s + ".a <- pid_" + s + "_pan.v_u");
+    expected.insert("mux_" + s + ".b <- pid_" + s + "_tilt.v_u");
+  }
+  EXPECT_EQ(controller_wiring(*sim, controller), expected);
+  EXPECT_EQ(controller_wiring(*hw, controller), expected);
+  for (const auto& name : controller) {
+    const model::Block& a = sim->block(sim->block_index(name));
+    const model::Block& b = hw->block(hw->block_index(name));
+    EXPECT_EQ(typeid(a), typeid(b)) << name;
+  }
+  // Boundary sources: the PTU plants in simulation, the units' states on hardware.
+  EXPECT_EQ(sim->output_name(sim->source(sim->block_index("pid_left_pan"), 1).output), "ptu_left.rates");
+  EXPECT_EQ(hw->source(hw->block_index("pid_left_pan"), 1).exported_input, hw->exported_input_index("rate_left"));
+  EXPECT_EQ(hw->exported_output(hw->exported_output_index("rate_command_right")), hw->output_locator("mux_right.y"));
+}
+
+}  // namespace
+}  // namespace saccade::systems
