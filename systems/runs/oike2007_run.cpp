@@ -26,16 +26,18 @@
 //
 // The controller is wired by oike2007::add_oike_controller, the function build_oike_diagram
 // uses for the simulation; only the boundary differs. Here the render blocks become the camera
-// set (exported frame inputs left / right), each PTU plant becomes a unit (its state angle ->
-// exported input angle_<side>, rate -> rate_<side>; exported output rate_command_<side> -> its
-// rate_command), and the zoom lens is a constant: the FV-PTZ zoom and focus motors have no
+// set (exported frame inputs left / right, stamps left_time / right_time), each PTU plant
+// becomes a unit (its state angle -> exported input angle_<side>, rate -> rate_<side>;
+// exported output rate_command_<side> -> its rate_command), the tracker gets the unit's angles
+// at the frame's exposure (exposure_angles_<side>, with the loop clock's `now` from the
+// loop_clock device), and the zoom lens is a constant: the FV-PTZ zoom and focus motors have no
 // driver in hw/, so the focal length is held at the config's zoom.initial_focal_length and the
 // zoom/focus controller is not part of this diagram (docs/oike-hardware-run.md).
 //
 // Against a simulated world the run points each simulated unit at the target's position at
 // t = 0 before anything starts (the simulation's initial angles, aim_at), derives each
 // tracker's box from the target's projection there (oike_initial_box), and sets the scene's
-// epoch just before the devices start. Writes run.log (crash-safe, every cycle's exported
+// epoch when the loop starts. Writes run.log (crash-safe, every cycle's exported
 // inputs and outputs), log.csv, loop_stats.json, summary.md/json.
 #include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
@@ -44,6 +46,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <numbers>
 
 #include "hw/camera/camera_set_device.hpp"
@@ -85,6 +88,7 @@ class TrackingLog final : public hw::CycleObserver {
   struct Row {
     double t, scene_t;
     std::array<double, 2> angle_l, angle_r, command_l, command_r, centre_l, centre_r, reliability, status, distance;
+    std::array<double, 2> frame_age;
     double weight, constrained, max_skew, stale, wake, exec;
   };
   TrackingLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
@@ -98,6 +102,7 @@ class TrackingLog final : public hw::CycleObserver {
         angle_(unit.state_index("angle")),
         command_(unit.command_index("rate_command")),
         skew_(cams.state_index("max_skew")),
+        stamp_{cams.state_index("left_time"), cams.state_index("right_time")},
         stale_(cams.state_index("stale_count")),
         period_(period),
         world_(std::move(world)) {
@@ -141,6 +146,9 @@ class TrackingLog final : public hw::CycleObserver {
     row.distance = pair(ctx.output(distance_).vector);
     row.weight = w;
     row.constrained = ctx.output(constrained_).vector[0];
+    // Age of the frame each camera handed this cycle: deadline minus the frame's stamp (the
+    // instant it depicts), both on the loop clock.
+    for (size_t i = 0; i < 2; ++i) row.frame_age[i] = hw::to_seconds(r.deadline) - cams.state_value(stamp_[i])[0];
     row.max_skew = cams.state_value(skew_)[0];
     row.stale = cams.state_value(stale_)[0];
     row.wake = 1e-9 * static_cast<double>((r.wake - r.deadline).count());
@@ -160,7 +168,9 @@ class TrackingLog final : public hw::CycleObserver {
  private:
   std::array<model::PortLocator, 2> centre_;
   model::PortLocator reliability_, weight_, constrained_, status_, distance_;
-  int angle_, command_, skew_, stale_;
+  int angle_, command_, skew_;
+  std::array<int, 2> stamp_;
+  int stale_;
   hw::Nanoseconds period_;
   std::shared_ptr<const hw::sim::SimulatedWorld> world_;
   std::vector<Row> rows_;
@@ -169,6 +179,52 @@ class TrackingLog final : public hw::CycleObserver {
   std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
   std::atomic<double> t_{0.0}, reliability_l_{0.0}, reliability_r_{0.0}, weight_now_{0.0};
   std::atomic<bool> lost_{false};
+};
+
+/// The loop clock's time at the cycle's read [s] (state "now"), on the time base of the
+/// cameras' frame stamps, so a block can tell how old this cycle's frames are.
+class LoopClockDevice final : public hw::LoopDevice {
+ public:
+  LoopClockDevice(std::string name, const hw::TimeSource& clock) : LoopDevice(std::move(name)), clock_(clock) {
+    now_ = declare_state(model::PortSpec::vector("now", 1, "s"));
+  }
+  hw::Status read(double, double) noexcept override {
+    mutable_state_value(now_)[0] = hw::to_seconds(clock_.now());
+    return hw::Status::success();
+  }
+  hw::Status write(double, double) noexcept override { return hw::Status::success(); }
+
+ private:
+  const hw::TimeSource& clock_;
+  int now_ = 0;
+};
+
+/// The unit's angles at the frame's exposure, which the tracker needs (stereo_tracker_block.hpp:
+/// "pan, tilt at the exposure"): the frame handed this cycle was stamped age = now - stamp
+/// before the unit was read (a camera delivers late, a set reuses a frame), and over that age
+/// the unit moved at its measured rate, so angles = angle - rate * max(age, 0) (first order).
+/// In simulation the render block sees the plant's angles at the frame instant and needs none.
+///
+/// | port   | dir | size | unit  |                                     |
+/// |--------|-----|------|-------|-------------------------------------|
+/// | angle  | in  | 2    | rad   | unit angles at this cycle's read    |
+/// | rate   | in  | 2    | rad/s | unit rates                          |
+/// | now    | in  | 1    | s     | loop clock at the read              |
+/// | stamp  | in  | 1    | s     | the frame's stamp (same clock)      |
+/// | angles | out | 2    | rad   | angles at the exposure              |
+class ExposureAngles final : public model::Block {
+ public:
+  ExposureAngles() {
+    declare_input(model::PortSpec::vector("angle", 2, "rad"));
+    declare_input(model::PortSpec::vector("rate", 2, "rad/s"));
+    declare_input(model::PortSpec::vector("now", 1, "s"));
+    declare_input(model::PortSpec::vector("stamp", 1, "s"));
+    declare_output(model::PortSpec::vector("angles", 2, "rad"));
+  }
+  void output(double, const model::BlockState&, const model::InputPorts& u, model::OutputPorts& y) const override {
+    const double age = std::max(0.0, u[2][0] - u[3][0]);
+    y[0] = u[0] - age * u[1];
+  }
 };
 
 /// Forwards each cycle to two observers (the in-memory log and the crash-safe run log).
@@ -272,7 +328,13 @@ class Oike2007HardwareRun final : public HardwareRun {
       const std::string side = kSide[i];
       const auto& p = ctl.cameras[i];
       b.export_input(side, p.frame);
-      for (const auto& to : p.angles) b.export_input("angle_" + side, to);
+      const std::string exposure = "exposure_angles_" + side;
+      b.add<ExposureAngles>(exposure);
+      b.export_input("angle_" + side, exposure + ".angle");
+      b.export_input("rate_" + side, exposure + ".rate");
+      b.export_input("now", exposure + ".now");
+      b.export_input(side + "_time", exposure + ".stamp");
+      for (const auto& to : p.angles) b.connect(exposure + ".angles", to);
       for (const auto& to : p.rates) b.export_input("rate_" + side, to);
       for (const auto& to : p.focal_length) b.connect("focal_length_" + side + ".y", to);
       b.export_output("rate_command_" + side, p.rate_command);
@@ -319,7 +381,8 @@ class Oike2007HardwareRun final : public HardwareRun {
     }
     auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, cameras_, clock, camera_options_, world);
 
-    hw::FixedRateLoop loop(diagram, {cams.get(), units[0].get(), units[1].get()}, clock, loop_);
+    LoopClockDevice loop_clock("loop_clock", clock);  // read after the cameras and the units
+    hw::FixedRateLoop loop(diagram, {cams.get(), units[0].get(), units[1].get(), &loop_clock}, clock, loop_);
     auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
     safety::SafetySupervisor& supervisor = *owned;
     loop.add_filter(std::move(owned));
@@ -327,9 +390,6 @@ class Oike2007HardwareRun final : public HardwareRun {
     loop.set_stop_flag(&hw::SignalStop::flag());
     try {
       loop.configure();
-      // The scene starts with the devices: the cameras' first frames depict t = 0, the
-      // instant the trackers' boxes were derived for.
-      if (world) world->set_epoch(clock.now());
       loop.activate();
     } catch (const std::exception& e) {
       throw std::runtime_error(fmt::format("oike2007: cannot start: {} (nothing was moved)", e.what()));
@@ -351,6 +411,11 @@ class Oike2007HardwareRun final : public HardwareRun {
                          log.lost() ? "LOST    " : "tracking", log.reliability(0), log.reliability(1), log.weight(),
                          safety::to_string(supervisor.state()));
     });
+    // The scene starts with the loop. Until then the world shows scene time < 0: Oike et al.'s
+    // pendulum is held at its release pose (PendulumTrajectory clamps t < 0), which is where the
+    // units were pointed and the boxes derived, however long the drivers and the cameras' first
+    // renders took to start.
+    if (world) world->set_epoch(clock.now());
     const hw::LoopResult result = loop.run_for(seconds);
     status.stop();
 
@@ -409,15 +474,15 @@ class Oike2007HardwareRun final : public HardwareRun {
     std::string csv =
         "t,scene_time,angle_left_pan,angle_left_tilt,angle_right_pan,angle_right_tilt,command_left_pan,command_left_tilt,"
         "command_right_pan,command_right_tilt,centre_left_u,centre_left_v,centre_right_u,centre_right_v,reliability_left,"
-        "reliability_right,weight,constrained,status_left,status_right,distance_left,distance_right,max_skew_s,stale_cameras,"
-        "wake_latency_s,execution_s\n";
+        "reliability_right,weight,constrained,status_left,status_right,distance_left,distance_right,frame_age_left_s,"
+        "frame_age_right_s,max_skew_s,stale_cameras,wake_latency_s,execution_s\n";
     for (const auto& r : log.rows()) {
       csv += fmt::format("{:.6f},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},"
-                         "{:.4f},{},{},{},{:.4f},{:.4f},{:.3e},{},{:.3e},{:.3e}\n",
+                         "{:.4f},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3e},{},{:.3e},{:.3e}\n",
                          r.t, r.scene_t, r.angle_l[0], r.angle_l[1], r.angle_r[0], r.angle_r[1], r.command_l[0], r.command_l[1],
                          r.command_r[0], r.command_r[1], r.centre_l[0], r.centre_l[1], r.centre_r[0], r.centre_r[1],
                          r.reliability[0], r.reliability[1], r.weight, r.constrained, r.status[0], r.status[1], r.distance[0],
-                         r.distance[1], r.max_skew, r.stale, r.wake, r.exec);
+                         r.distance[1], r.frame_age[0], r.frame_age[1], r.max_skew, r.stale, r.wake, r.exec);
     }
     write_file_atomically(out / "log.csv", csv);
   }
