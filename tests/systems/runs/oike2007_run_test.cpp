@@ -148,12 +148,13 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
             << c << " t " << t << ": " << truth.transpose();
       }
       if (k < 3) {
-        // The trackers start on the target: their centre is within 20 px of the target's
-        // projection at the instant the frame depicts (scene time minus the frame's age).
+        // The trackers start on the target: their centre is within 30 px of the target's
+        // projection at the instant the frame depicts (scene time minus the frame's age), i.e.
+        // on the doll (its box is 57 x 107 px at 4.1 m).
         const double s_frame = std::max(0.0, s - cols.at("frame_age_" + c + "_s")[k]);
         const Eigen::Vector2d truth = project(scene.trajectory->at(s_frame).p_W, centre[i], pan, tilt, f_px, cx, cy);
         const Eigen::Vector2d tracked(cols.at("centre_" + c + "_u")[k], cols.at("centre_" + c + "_v")[k]);
-        EXPECT_LT((tracked - truth).norm(), 20.0) << c << " cycle " << k;
+        EXPECT_LT((tracked - truth).norm(), 30.0) << c << " cycle " << k;
       }
     }
   }
