@@ -59,12 +59,12 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 us = lambda h, k: f"{1e6 * s[h][k]:9.1f}"
 print(round(1e6 * s["nominal_period_s"]), s["cycles"],
-      " ".join([us("period_error_s", "p50"), us("period_error_s", "p99"), us("period_error_s", "p99.9"), us("period_error_s", "max"),
+      "| " + " ".join([us("period_error_s", "p50"), us("period_error_s", "p99"), us("period_error_s", "p99.9"), us("period_error_s", "max"),
                 "|", us("wake_latency_s", "p50"), us("wake_latency_s", "p99"), "|", us("execution_time_s", "p50"),
                 us("execution_time_s", "p99"), "|", f"{s['overruns']:8d}", f"{s['skipped_periods']:7d}"]))
 EOF
   )
   read -r ct_p99 ct_max < <(cyclictest -m -i "$period_us" -l "$cycles" -q -h 100000 2>/dev/null | cyclictest_p99)
-  printf '%-18s %7s %7s | %s | %9s %9s\n' "$config" "$period_us" "$cycles" "$row" "$ct_p99" "$ct_max"
+  printf '%-18s %7s %7s %s | %9s %9s\n' "$config" "$period_us" "$cycles" "$row" "$ct_p99" "$ct_max"
 done
 echo "(us; perr = period error, wake = wake latency, exec = execution time, ct = cyclictest wake latency; results in $out)"
