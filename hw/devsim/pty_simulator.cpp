@@ -33,7 +33,14 @@ void PtySimulator::inject(const FaultPlan& plan) {
   plan_.unsolicited += plan.unsolicited;
 }
 
-void PtySimulator::disconnect() { disconnect_ = true; }
+// Closed here, under the lock that the thread holds while it reads and answers, rather than
+// flagged for the thread: otherwise a command the driver writes just after disconnect() could
+// still be read and answered, and "the next exchange fails" would be a race.
+void PtySimulator::disconnect() {
+  std::lock_guard lock(mutex_);
+  disconnect_ = true;
+  pty_.close_master();
+}
 
 void PtySimulator::send_raw(std::span<const std::uint8_t> bytes) {
   std::size_t done = 0;

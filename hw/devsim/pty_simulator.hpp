@@ -51,7 +51,7 @@ class PtySimulator {
   void stop();
   /// Adds faults for the coming replies.
   void inject(const FaultPlan& plan);
-  /// Closes the master: the driver's next read or write fails.
+  /// Closes the master now: the driver's next read or write fails.
   void disconnect();
   /// Replies actually sent (after drops).
   [[nodiscard]] std::uint32_t replies_sent() const { return replies_sent_.load(); }

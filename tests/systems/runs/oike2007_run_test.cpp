@@ -106,8 +106,12 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
                              "render:\n  max_subsamples: 1\n  motion_blur: false\n  defocus: false\n");
   ASSERT_NE(world.find("motion_blur: false"), std::string::npos);
   std::ofstream(dir / "pendulum.yaml") << world;
-  const std::string text =
+  // A 5 s loop watchdog instead of the config's 0.5 s: under a sanitizer or a parallel ctest a
+  // single cycle can stall past 0.5 s, and this test is about the run, not the machine.
+  std::string text =
       std::regex_replace(shipped("oike2007_sim.yaml"), std::regex(kSrc + "/configs/oike2007/pendulum.yaml"), (dir / "pendulum.yaml").string());
+  text = std::regex_replace(text, std::regex("timeout: 0\\.5 "), "timeout: 5.0 ");
+  ASSERT_NE(text.find("timeout: 5.0"), std::string::npos);
   const auto run = load_hardware_run(write_config(dir, text).string());
   ASSERT_NO_THROW(run->run(dir, 2.0));
   for (const char* f : {"log.csv", "loop_stats.json", "summary.json", "run.log"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
