@@ -64,6 +64,7 @@
 #include "model/diagram_builder.hpp"
 #include "model/primitives/sources.hpp"
 #include "systems/oike2007/oike_system.hpp"
+#include "systems/runs/camera_set_config.hpp"
 #include "systems/runs/hardware_run.hpp"
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
@@ -261,15 +262,13 @@ class Oike2007HardwareRun final : public HardwareRun {
       root.child("loop").fail("period", fmt::format("must be the frame period 1 / frame_rate = {:.17g} s (got {:.17g} s)",
                                                     frame_period, loop_.period));
     }
-    read_cameras(root);
+    camera_set_ = read_camera_set_config(root, {"left", "right"}, "Oike et al.'s two FV-PTZ cameras");
     {
       const ConfigNode p = root.child("pan_tilt");
       for (int i = 0; i < 2; ++i) pan_tilt_[static_cast<size_t>(i)] = p.get<std::string>(kSide[static_cast<size_t>(i)]);
     }
     if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);
-    bool any_sim = false;
-    for (const auto& c : cameras_) any_sim = any_sim || c.uri.rfind("sim:", 0) == 0;
-    if (any_sim && !world_) root.fail("cameras", "sim: cameras need a `world:` section");
+    if (camera_set_.any_simulated() && !world_) root.fail("cameras", "sim: cameras need a `world:` section");
 
     const ConfigNode s = root.child("safety");
     const auto pan = safety::AxisLimits::from_yaml(s.child("pan"));
@@ -379,7 +378,7 @@ class Oike2007HardwareRun final : public HardwareRun {
       }
       world = build_simulated_world(*world_, platforms, seconds + 1.0, clock.now());
     }
-    auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, cameras_, clock, camera_options_, world);
+    auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, camera_set_.cameras, clock, camera_set_.options, world);
 
     LoopClockDevice loop_clock("loop_clock", clock);  // read after the cameras and the units
     hw::FixedRateLoop loop(diagram, {cams.get(), units[0].get(), units[1].get(), &loop_clock}, clock, loop_);
@@ -431,7 +430,7 @@ class Oike2007HardwareRun final : public HardwareRun {
     summary.figures["method"] = static_cast<int>(method_);
     summary.figures["pan_tilt"] = {{"left", pan_tilt_[0]}, {"right", pan_tilt_[1]}};
     nlohmann::json cam_uris;
-    for (const auto& c : cameras_) cam_uris[c.name] = c.uri;
+    for (const auto& c : camera_set_.cameras) cam_uris[c.name] = c.uri;
     summary.figures["cameras"] = cam_uris;
     summary.figures["initial_boxes"] = {{"left", {boxes_[0].x, boxes_[0].y, boxes_[0].width, boxes_[0].height}},
                                         {"right", {boxes_[1].x, boxes_[1].y, boxes_[1].width, boxes_[1].height}}};
@@ -500,36 +499,6 @@ class Oike2007HardwareRun final : public HardwareRun {
     ptu->set_position(q0[0] / (sim.pan_resolution * kArcsec), q0[1] / (sim.tilt_resolution * kArcsec));
   }
 
-  void read_cameras(const ConfigNode& root) {
-    for (const ConfigNode& c : root.children("cameras")) cameras_.push_back({c.get<std::string>("name"), c.get<std::string>("uri")});
-    for (const char* side : kSide) {
-      int found = 0;
-      for (const auto& c : cameras_) found += c.name == side ? 1 : 0;
-      if (found != 1 || cameras_.size() != 2) root.fail("cameras", "must name exactly left and right (Oike et al.'s two FV-PTZ cameras)");
-    }
-    for (const auto& c : cameras_) {
-      try {
-        (void)hw::camera::parse_camera_uri(c.uri);
-      } catch (const std::invalid_argument& e) {
-        root.fail("cameras", fmt::format("camera '{}': {}", c.name, e.what()));
-      }
-    }
-    if (const auto s = root.optional_child("camera_set")) {
-      const std::string policy = s->get_or<std::string>("policy", "reuse_last");
-      if (policy == "reuse_last") {
-        camera_options_.policy = hw::camera::MissingFramePolicy::kReuseLast;
-      } else if (policy == "fail") {
-        camera_options_.policy = hw::camera::MissingFramePolicy::kFail;
-      } else {
-        s->fail("policy", "must be reuse_last or fail");
-      }
-      camera_options_.max_stale_cycles = s->get_or<int>("max_stale_cycles", 0);
-      if (camera_options_.max_stale_cycles < 0) s->fail("max_stale_cycles", "must be >= 0");
-      const double timeout = s->get_or<double>("first_frame_timeout_s", 2.0);
-      if (!(timeout >= 0.0)) s->fail("first_frame_timeout_s", "must be >= 0");
-      camera_options_.first_frame_timeout = std::chrono::milliseconds(std::llround(timeout * 1e3));
-    }
-  }
 
   // The trackers' first-frame boxes: from the config, or from the world (the target's
   // projected extent at t = 0 with the units pointed at it, as build_oike_diagram does).
@@ -569,8 +538,7 @@ class Oike2007HardwareRun final : public HardwareRun {
   hw::LoopConfig loop_;
   oike::OikeSystemConfig system_;
   estimation::kmeans::CouplingMethod method_ = estimation::kmeans::CouplingMethod::kRelativeReliability;
-  std::vector<hw::camera::CameraSpec> cameras_;
-  hw::camera::CameraSetOptions camera_options_;
+  CameraSetConfig camera_set_;
   std::array<std::string, 2> pan_tilt_;
   std::optional<WorldConfig> world_;
   std::array<cv::Rect, 2> boxes_;

@@ -46,6 +46,7 @@
 #include "hw/safety/safety_supervisor.hpp"
 #include "hw/signal_stop.hpp"
 #include "model/diagram_builder.hpp"
+#include "systems/runs/camera_set_config.hpp"
 #include "systems/runs/hardware_run.hpp"
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
@@ -143,11 +144,9 @@ class Zhao2011HardwareRun final : public HardwareRun {
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = zhao2011::parse_zhao2011_config(doc.root());
     }
-    read_cameras(root);
+    camera_set_ = read_camera_set_config(root, {"cam1", "cam2", "cam3", "cam4"}, "Zhao et al.'s four heads");
     if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);
-    bool any_sim = false;
-    for (const auto& c : cameras_) any_sim = any_sim || c.uri.rfind("sim:", 0) == 0;
-    if (any_sim && !world_) root.fail("cameras", "sim: cameras need a `world:` section");
+    if (camera_set_.any_simulated() && !world_) root.fail("cameras", "sim: cameras need a `world:` section");
 
     const ConfigNode s = root.child("safety");
     safety_ = safety::SafetyConfig::for_pan_tilt(kPanTilt, safety::CommandKind::kPosition,
@@ -222,7 +221,7 @@ class Zhao2011HardwareRun final : public HardwareRun {
       if (!sim_unit) throw std::runtime_error("zhao2011: sim: cameras need a devsim+ pan-tilt unit");
       world = build_simulated_world(*world_, {{kPanTilt, sim_unit->true_angles()}}, seconds + 1.0, clock.now());
     }
-    auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, cameras_, clock, camera_options_, world);
+    auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, camera_set_.cameras, clock, camera_set_.options, world);
 
     hw::FixedRateLoop loop(diagram, {cams.get(), unit.get()}, clock, loop_);
     auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
@@ -271,7 +270,7 @@ class Zhao2011HardwareRun final : public HardwareRun {
     summary.title = "Zhao et al. 2011 four-camera tracking head in the fixed-rate loop";
     summary.figures["pan_tilt"] = pan_tilt_;
     nlohmann::json cam_uris;
-    for (const auto& c : cameras_) cam_uris[c.name] = c.uri;
+    for (const auto& c : camera_set_.cameras) cam_uris[c.name] = c.uri;
     summary.figures["cameras"] = cam_uris;
     summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
     summary.figures["stop_message"] = result.message;
@@ -295,44 +294,12 @@ class Zhao2011HardwareRun final : public HardwareRun {
   }
 
  private:
-  void read_cameras(const ConfigNode& root) {
-    for (const ConfigNode& c : root.children("cameras")) cameras_.push_back({c.get<std::string>("name"), c.get<std::string>("uri")});
-    for (int i = 1; i <= 4; ++i) {
-      int found = 0;
-      for (const auto& c : cameras_) found += c.name == fmt::format("cam{}", i) ? 1 : 0;
-      if (found != 1 || cameras_.size() != 4) root.fail("cameras", "must name exactly cam1, cam2, cam3 and cam4 (Zhao et al.'s four heads)");
-    }
-    for (const auto& c : cameras_) {
-      try {
-        (void)hw::camera::parse_camera_uri(c.uri);
-      } catch (const std::invalid_argument& e) {
-        root.fail("cameras", fmt::format("camera '{}': {}", c.name, e.what()));
-      }
-    }
-    if (const auto s = root.optional_child("camera_set")) {
-      const std::string policy = s->get_or<std::string>("policy", "reuse_last");
-      if (policy == "reuse_last") {
-        camera_options_.policy = hw::camera::MissingFramePolicy::kReuseLast;
-      } else if (policy == "fail") {
-        camera_options_.policy = hw::camera::MissingFramePolicy::kFail;
-      } else {
-        s->fail("policy", "must be reuse_last or fail");
-      }
-      camera_options_.max_stale_cycles = s->get_or<int>("max_stale_cycles", 0);
-      if (camera_options_.max_stale_cycles < 0) s->fail("max_stale_cycles", "must be >= 0");
-      const double timeout = s->get_or<double>("first_frame_timeout_s", 2.0);
-      if (!(timeout >= 0.0)) s->fail("first_frame_timeout_s", "must be >= 0");
-      camera_options_.first_frame_timeout = std::chrono::milliseconds(std::llround(timeout * 1e3));
-    }
-  }
-
   double duration_;
   std::string pan_tilt_;
   bool status_line_;
   hw::LoopConfig loop_;
   zhao2011::Zhao2011Config system_;
-  std::vector<hw::camera::CameraSpec> cameras_;
-  hw::camera::CameraSetOptions camera_options_;
+  CameraSetConfig camera_set_;
   std::optional<WorldConfig> world_;
   safety::SafetyConfig safety_;
 };

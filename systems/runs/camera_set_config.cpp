@@ -1,0 +1,62 @@
+// Reading of the camera keys shared by the zhao2011 and oike2007 run kinds.
+#include "systems/runs/camera_set_config.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "hw/camera/camera_uri.hpp"
+
+namespace saccade::systems {
+
+bool CameraSetConfig::any_simulated() const {
+  for (const auto& c : cameras) {
+    if (c.uri.rfind("sim:", 0) == 0) return true;
+  }
+  return false;
+}
+
+CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, const std::vector<std::string>& names,
+                                       const std::string& why) {
+  CameraSetConfig out;
+  for (const model::config::ConfigNode& c : root.children("cameras")) {
+    out.cameras.push_back({c.get<std::string>("name"), c.get<std::string>("uri")});
+  }
+  std::string listed;
+  for (size_t i = 0; i < names.size(); ++i) listed += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  for (const std::string& name : names) {
+    int found = 0;
+    for (const auto& c : out.cameras) found += c.name == name ? 1 : 0;
+    if (found != 1 || out.cameras.size() != names.size()) {
+      root.fail("cameras", fmt::format("must name exactly {} ({})", listed, why));
+    }
+  }
+  // A malformed URI is a config error now, not a device error after other devices opened.
+  for (const auto& c : out.cameras) {
+    try {
+      (void)hw::camera::parse_camera_uri(c.uri);
+    } catch (const std::invalid_argument& e) {
+      root.fail("cameras", fmt::format("camera '{}': {}", c.name, e.what()));
+    }
+  }
+  if (const auto s = root.optional_child("camera_set")) {
+    const std::string policy = s->get_or<std::string>("policy", "reuse_last");
+    if (policy == "reuse_last") {
+      out.options.policy = hw::camera::MissingFramePolicy::kReuseLast;
+    } else if (policy == "fail") {
+      out.options.policy = hw::camera::MissingFramePolicy::kFail;
+    } else {
+      s->fail("policy", "must be reuse_last or fail");
+    }
+    out.options.max_stale_cycles = s->get_or<int>("max_stale_cycles", 0);
+    if (out.options.max_stale_cycles < 0) s->fail("max_stale_cycles", "must be >= 0");
+    const double timeout = s->get_or<double>("first_frame_timeout_s", 2.0);
+    if (!(timeout >= 0.0)) s->fail("first_frame_timeout_s", "must be >= 0");
+    out.options.first_frame_timeout = std::chrono::milliseconds(std::llround(timeout * 1e3));
+  }
+  return out;
+}
+
+}  // namespace saccade::systems

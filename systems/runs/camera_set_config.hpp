@@ -1,0 +1,35 @@
+// The `cameras:` and `camera_set:` keys that every camera-driven `saccade run` kind reads:
+//
+//   cameras:                              exactly the names the system needs, each once
+//     - {name: cam1, uri: "aravis:..."}   any hw/camera/camera_uri.hpp URI (or sim:NAME)
+//   camera_set:                           optional (hw/camera/camera_set_device.hpp)
+//     policy: reuse_last | fail           a camera with no new frame this cycle
+//     max_stale_cycles: 0                 reuse_last: consecutive reuses allowed (0: any)
+//     first_frame_timeout_s: 2.0          activation waits this long for one complete set
+//
+// Everything is checked when the config is read, before any device is opened.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hw/camera/camera_set_device.hpp"
+#include "model/config/yaml_config.hpp"
+
+namespace saccade::systems {
+
+struct CameraSetConfig {
+  std::vector<hw::camera::CameraSpec> cameras;  ///< in the config's order
+  hw::camera::CameraSetOptions options;
+
+  /// Whether any camera is a `sim:` camera (needs a simulated world).
+  [[nodiscard]] bool any_simulated() const;
+};
+
+/// Reads `cameras:` (which must name each of `names` exactly once and nothing else; `why`
+/// ends the error, e.g. "Zhao et al.'s four heads") and the optional `camera_set:` of `root`.
+/// @throws model::config::ConfigError naming file and key (a malformed URI names the camera).
+CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, const std::vector<std::string>& names,
+                                       const std::string& why);
+
+}  // namespace saccade::systems
