@@ -42,6 +42,7 @@
 #include "model/diagram_builder.hpp"
 #include "systems/runs/hardware_run.hpp"
 #include "systems/runs/run_kinds.hpp"
+#include "systems/runs/run_status_line.hpp"
 #include "systems/summary.hpp"
 
 namespace saccade::systems {
@@ -104,52 +105,6 @@ class GazeLog final : public hw::CycleObserver {
   hw::Nanoseconds previous_wake_{0};
   std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
   std::atomic<double> t_{0.0};
-};
-
-/// The live status line: a thread that redraws one terminal line four times a second from the
-/// log's atomics (the loop thread never prints).
-class StatusLine {
- public:
-  StatusLine(bool enabled, GazeLog& log, const safety::SafetySupervisor& supervisor, double duration)
-      : log_(log), supervisor_(supervisor), duration_(duration) {
-    if (enabled && isatty(STDOUT_FILENO)) thread_ = std::thread([this] { loop(); });
-  }
-  ~StatusLine() { stop(); }
-  void stop() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard lock(mutex_);
-      done_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-    fmt::print("\n");
-  }
-
- private:
-  void loop() {
-    auto last = std::chrono::steady_clock::now();
-    long long last_cycles = 0;
-    std::unique_lock lock(mutex_);
-    while (!wake_.wait_for(lock, std::chrono::milliseconds(250), [this] { return done_; })) {
-      const auto now = std::chrono::steady_clock::now();
-      const long long cycles = log_.cycles();
-      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
-      last = now;
-      last_cycles = cycles;
-      fmt::print("\r  t {:6.2f}/{:.1f} s | {:7.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | supervisor {:<16}",
-                 log_.t(), duration_, rate, 1e3 * log_.take_max_period_error(), log_.overruns(),
-                 safety::to_string(supervisor_.state()));
-      std::fflush(stdout);
-    }
-  }
-  GazeLog& log_;
-  const safety::SafetySupervisor& supervisor_;
-  double duration_;
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool done_ = false;
 };
 
 class PanTiltVelocityRun final : public HardwareRun {
@@ -215,7 +170,17 @@ class PanTiltVelocityRun final : public HardwareRun {
       fmt::print("{} limits in use: [{:.4f}, {:.4f}] rad, {:.3f} rad/s, {:.3f} rad/s^2\n", safety_.axes[static_cast<size_t>(i)].name,
                  l.position_min, l.position_max, l.velocity_max, l.acceleration_max);
     }
-    StatusLine status(status_line_, log, supervisor, seconds);
+    RunStatusLine status(status_line_, [&log, &supervisor, seconds, last = std::chrono::steady_clock::now(),
+                                        last_cycles = 0LL]() mutable {
+      const auto now = std::chrono::steady_clock::now();
+      const long long cycles = log.cycles();
+      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
+      last = now;
+      last_cycles = cycles;
+      return fmt::format("  t {:6.2f}/{:.1f} s | {:7.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | supervisor {:<16}",
+                         log.t(), seconds, rate, 1e3 * log.take_max_period_error(), log.overruns(),
+                         safety::to_string(supervisor.state()));
+    });
     const hw::LoopResult result = loop.run_for(seconds);
     status.stop();
 
