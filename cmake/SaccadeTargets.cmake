@@ -9,8 +9,13 @@ add_library(saccade_warnings INTERFACE)
 target_compile_options(saccade_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${SACCADE_WERROR}>:-Werror>)
 if(SACCADE_SANITIZE)
+  # -Wno-maybe-uninitialized: GCC's own manual warns that the sanitizers' instrumentation
+  # makes this flow-sensitive warning report false positives; GCC 12 reports one inside
+  # libstdc++'s std::regex (std::function in _State) in two tests, which -Werror would turn
+  # into a failed sanitizer build. The Release build keeps the warning.
   target_compile_options(saccade_warnings INTERFACE -fsanitize=address,undefined
-    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(saccade_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
