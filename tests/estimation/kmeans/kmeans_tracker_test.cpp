@@ -456,7 +456,9 @@ TEST(KMeansTracker, InteriorCentresRejectPatchInsideTheRing) {
   // Quadrant q of (dx, dy) = pixel - c0: 0 (dx >= 0, dy >= 0), 1 (dx < 0, dy >= 0),
   // 2 (dx < 0, dy < 0), 3 (dx >= 0, dy < 0); c0 has half-integer coordinates, so no pixel is on an
   // axis.
-  std::array<Eigen::Vector2d, 4> sum{};
+  // Eigen vectors are not zeroed by value-initialisation of the array: fill explicitly.
+  std::array<Eigen::Vector2d, 4> sum;
+  sum.fill(Eigen::Vector2d::Zero());
   std::array<int, 4> count{};
   for (int y = 0; y < 480; ++y) {
     for (int x = 0; x < 640; ++x) {
