@@ -3,9 +3,11 @@
 # whole GoogleTest suite with ctest; then, when the 90-minute CI budget leaves time for it, the
 # same suite under AddressSanitizer + UndefinedBehaviorSanitizer in a second build.
 #
-# The sanitizer pass is advisory until it has been seen green on CI: its ctest output goes to
-# build-sanitize/ctest.log and a one-line verdict is printed; set SACCADE_SANITIZERS_GATE=1 to
-# make a failure fail this script. SACCADE_SKIP_SANITIZERS=1 skips it.
+# The sanitizer pass reports, the Release suite gates: its ctest output goes to
+# build-sanitize/ctest.log and a one-line verdict is printed. The suite's wall-clock smoke runs
+# against simulated devices (systems/runs) cannot be deterministic on a shared machine under a
+# sanitizer's 2-5x slowdown, so a failure fails this script only with SACCADE_SANITIZERS_GATE=1.
+# SACCADE_SKIP_SANITIZERS=1 skips it.
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
