@@ -66,6 +66,7 @@
 #include "systems/oike2007/oike_system.hpp"
 #include "systems/runs/camera_set_config.hpp"
 #include "systems/runs/hardware_run.hpp"
+#include "systems/runs/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
@@ -105,7 +106,7 @@ class TrackingLog final : public hw::CycleObserver {
         skew_(cams.state_index("max_skew")),
         stamp_{cams.state_index("left_time"), cams.state_index("right_time")},
         stale_(cams.state_index("stale_count")),
-        period_(period),
+        progress_(period),
         world_(std::move(world)) {
     rows_.reserve(capacity);
   }
@@ -113,17 +114,7 @@ class TrackingLog final : public hw::CycleObserver {
   void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx,
                 const std::vector<hw::LoopDevice*>& devices) noexcept override {
     const hw::LoopDevice& cams = *devices[0];
-    if (previous_slot_ >= 0) {
-      const long long err = std::llabs(((r.wake - previous_wake_) - (r.slot - previous_slot_) * period_).count());
-      long long seen = max_period_error_.load();
-      while (err > seen && !max_period_error_.compare_exchange_weak(seen, err)) {
-      }
-    }
-    previous_slot_ = r.slot;
-    previous_wake_ = r.wake;
-    cycles_.fetch_add(1);
-    if (r.overrun) overruns_.fetch_add(1);
-    t_.store(r.t);
+    progress_.record(r);
     const Eigen::VectorXd& rel = ctx.output(reliability_).vector;
     const double w = ctx.output(weight_).vector[0];
     const Eigen::VectorXd& status = ctx.output(status_).vector;
@@ -158,13 +149,10 @@ class TrackingLog final : public hw::CycleObserver {
   }
 
   [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
-  [[nodiscard]] long long cycles() const { return cycles_.load(); }
-  [[nodiscard]] long long overruns() const { return overruns_.load(); }
-  [[nodiscard]] double t() const { return t_.load(); }
+  LiveLoopProgress& progress() { return progress_; }
   [[nodiscard]] double reliability(int i) const { return i == 0 ? reliability_l_.load() : reliability_r_.load(); }
   [[nodiscard]] double weight() const { return weight_now_.load(); }
   [[nodiscard]] bool lost() const { return lost_.load(); }
-  double take_max_period_error() { return 1e-9 * static_cast<double>(max_period_error_.exchange(0)); }
 
  private:
   std::array<model::PortLocator, 2> centre_;
@@ -172,13 +160,10 @@ class TrackingLog final : public hw::CycleObserver {
   int angle_, command_, skew_;
   std::array<int, 2> stamp_;
   int stale_;
-  hw::Nanoseconds period_;
+  LiveLoopProgress progress_;
   std::shared_ptr<const hw::sim::SimulatedWorld> world_;
   std::vector<Row> rows_;
-  long long previous_slot_ = -1;
-  hw::Nanoseconds previous_wake_{0};
-  std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
-  std::atomic<double> t_{0.0}, reliability_l_{0.0}, reliability_r_{0.0}, weight_now_{0.0};
+  std::atomic<double> reliability_l_{0.0}, reliability_r_{0.0}, weight_now_{0.0};
   std::atomic<bool> lost_{false};
 };
 
@@ -398,17 +383,10 @@ class Oike2007HardwareRun final : public HardwareRun {
     hw::runlog::LoopRunLog run_log((out / "run.log").string(), *diagram);
     ObserverPair observers(&log, &run_log);
     loop.set_observer(&observers);
-    RunStatusLine status(status_line_, [&log, &supervisor, seconds, last = std::chrono::steady_clock::now(),
-                                        last_cycles = 0LL]() mutable {
-      const auto now = std::chrono::steady_clock::now();
-      const long long cycles = log.cycles();
-      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
-      last = now;
-      last_cycles = cycles;
-      return fmt::format("  t {:6.2f}/{:.1f} s | {:5.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | {} R_l {:.2f} R_r {:.2f} w {:.2f} | {}",
-                         log.t(), seconds, rate, 1e3 * log.take_max_period_error(), log.overruns(),
-                         log.lost() ? "LOST    " : "tracking", log.reliability(0), log.reliability(1), log.weight(),
-                         safety::to_string(supervisor.state()));
+    RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
+      return log.progress().status_text(seconds) +
+             fmt::format(" | {} R_l {:.2f} R_r {:.2f} w {:.2f} | {}", log.lost() ? "LOST    " : "tracking",
+                         log.reliability(0), log.reliability(1), log.weight(), safety::to_string(supervisor.state()));
     });
     // The scene starts with the loop. Until then the world shows scene time < 0: Oike et al.'s
     // pendulum is held at its release pose (PendulumTrajectory clamps t < 0), which is where the

@@ -41,6 +41,7 @@
 #include "hw/signal_stop.hpp"
 #include "model/diagram_builder.hpp"
 #include "systems/runs/hardware_run.hpp"
+#include "systems/runs/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/summary.hpp"
@@ -63,23 +64,13 @@ class GazeLog final : public hw::CycleObserver {
   };
   GazeLog(size_t capacity, model::PortLocator request, int angle_state, int command, const safety::SafetySupervisor& supervisor,
           hw::Nanoseconds period)
-      : request_(request), angle_state_(angle_state), command_(command), supervisor_(supervisor), period_(period) {
+      : request_(request), angle_state_(angle_state), command_(command), supervisor_(supervisor), progress_(period) {
     rows_.reserve(capacity);
   }
   void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx,
                 const std::vector<hw::LoopDevice*>& devices) noexcept override {
     const hw::LoopDevice& d = *devices[0];
-    if (previous_slot_ >= 0) {
-      const long long err = std::llabs(((r.wake - previous_wake_) - (r.slot - previous_slot_) * period_).count());
-      long long seen = max_period_error_.load();
-      while (err > seen && !max_period_error_.compare_exchange_weak(seen, err)) {
-      }
-    }
-    previous_slot_ = r.slot;
-    previous_wake_ = r.wake;
-    cycles_.fetch_add(1);
-    if (r.overrun) overruns_.fetch_add(1);
-    t_.store(r.t);
+    progress_.record(r);
     if (rows_.size() == rows_.capacity()) return;
     const Eigen::VectorXd& request = ctx.output(request_).vector;
     const Eigen::VectorXd& command = d.command_value(command_);
@@ -89,22 +80,15 @@ class GazeLog final : public hw::CycleObserver {
                      1e-9 * static_cast<double>((r.end - r.wake).count()), static_cast<int>(supervisor_.state())});
   }
   [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
-  long long cycles() const { return cycles_.load(); }
-  long long overruns() const { return overruns_.load(); }
-  double t() const { return t_.load(); }
+  LiveLoopProgress& progress() { return progress_; }
   /// Largest period error since the last call, s.
-  double take_max_period_error() { return 1e-9 * static_cast<double>(max_period_error_.exchange(0)); }
 
  private:
   model::PortLocator request_;
   int angle_state_, command_;
   const safety::SafetySupervisor& supervisor_;
-  hw::Nanoseconds period_;
+  LiveLoopProgress progress_;
   std::vector<Row> rows_;
-  long long previous_slot_ = -1;
-  hw::Nanoseconds previous_wake_{0};
-  std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
-  std::atomic<double> t_{0.0};
 };
 
 class PanTiltVelocityRun final : public HardwareRun {
@@ -170,16 +154,8 @@ class PanTiltVelocityRun final : public HardwareRun {
       fmt::print("{} limits in use: [{:.4f}, {:.4f}] rad, {:.3f} rad/s, {:.3f} rad/s^2\n", safety_.axes[static_cast<size_t>(i)].name,
                  l.position_min, l.position_max, l.velocity_max, l.acceleration_max);
     }
-    RunStatusLine status(status_line_, [&log, &supervisor, seconds, last = std::chrono::steady_clock::now(),
-                                        last_cycles = 0LL]() mutable {
-      const auto now = std::chrono::steady_clock::now();
-      const long long cycles = log.cycles();
-      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
-      last = now;
-      last_cycles = cycles;
-      return fmt::format("  t {:6.2f}/{:.1f} s | {:7.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | supervisor {:<16}",
-                         log.t(), seconds, rate, 1e3 * log.take_max_period_error(), log.overruns(),
-                         safety::to_string(supervisor.state()));
+    RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
+      return log.progress().status_text(seconds) + fmt::format(" | supervisor {:<16}", safety::to_string(supervisor.state()));
     });
     const hw::LoopResult result = loop.run_for(seconds);
     status.stop();

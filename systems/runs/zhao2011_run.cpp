@@ -48,6 +48,7 @@
 #include "model/diagram_builder.hpp"
 #include "systems/runs/camera_set_config.hpp"
 #include "systems/runs/hardware_run.hpp"
+#include "systems/runs/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
@@ -79,7 +80,7 @@ class TrackingLog final : public hw::CycleObserver {
         command_(unit.command_index("angle_command")),
         skew_(cams.state_index("max_skew")),
         stale_(cams.state_index("stale_count")),
-        period_(period) {
+        progress_(period) {
     rows_.reserve(capacity);
   }
 
@@ -87,17 +88,7 @@ class TrackingLog final : public hw::CycleObserver {
                 const std::vector<hw::LoopDevice*>& devices) noexcept override {
     const hw::LoopDevice& cams = *devices[0];
     const hw::LoopDevice& unit = *devices[1];
-    if (previous_slot_ >= 0) {
-      const long long err = std::llabs(((r.wake - previous_wake_) - (r.slot - previous_slot_) * period_).count());
-      long long seen = max_period_error_.load();
-      while (err > seen && !max_period_error_.compare_exchange_weak(seen, err)) {
-      }
-    }
-    previous_slot_ = r.slot;
-    previous_wake_ = r.wake;
-    cycles_.fetch_add(1);
-    if (r.overrun) overruns_.fetch_add(1);
-    t_.store(r.t);
+    progress_.record(r);
     const double valid = ctx.output(valid_).vector[0];
     const double camera = ctx.output(camera_).vector[0];
     tracking_camera_.store(valid > 0.5 ? static_cast<int>(camera) : 0);
@@ -112,22 +103,16 @@ class TrackingLog final : public hw::CycleObserver {
   }
 
   [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
-  [[nodiscard]] long long cycles() const { return cycles_.load(); }
-  [[nodiscard]] long long overruns() const { return overruns_.load(); }
-  [[nodiscard]] double t() const { return t_.load(); }
+  LiveLoopProgress& progress() { return progress_; }
   [[nodiscard]] int tracking_camera() const { return tracking_camera_.load(); }
   [[nodiscard]] double skew() const { return skew_now_.load(); }
-  double take_max_period_error() { return 1e-9 * static_cast<double>(max_period_error_.exchange(0)); }
 
  private:
   model::PortLocator position_, camera_, valid_;
   int angle_, command_, skew_, stale_;
-  hw::Nanoseconds period_;
+  LiveLoopProgress progress_;
   std::vector<Row> rows_;
-  long long previous_slot_ = -1;
-  hw::Nanoseconds previous_wake_{0};
-  std::atomic<long long> cycles_{0}, overruns_{0}, max_period_error_{0};
-  std::atomic<double> t_{0.0}, skew_now_{0.0};
+  std::atomic<double> skew_now_{0.0};
   std::atomic<int> tracking_camera_{0};
 };
 
@@ -237,16 +222,10 @@ class Zhao2011HardwareRun final : public HardwareRun {
     } catch (const std::exception& e) {
       throw std::runtime_error(fmt::format("zhao2011: cannot start: {} (nothing was moved)", e.what()));
     }
-    RunStatusLine status(status_line_, [&log, &supervisor, seconds, last = std::chrono::steady_clock::now(),
-                                        last_cycles = 0LL]() mutable {
-      const auto now = std::chrono::steady_clock::now();
-      const long long cycles = log.cycles();
-      const double rate = static_cast<double>(cycles - last_cycles) / std::chrono::duration<double>(now - last).count();
-      last = now;
-      last_cycles = cycles;
+    RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       const int cam = log.tracking_camera();
-      return fmt::format("  t {:6.2f}/{:.1f} s | {:7.1f} Hz | period error max {:7.3f} ms | overruns {:4d} | {} | skew {:6.2f} ms | {}",
-                         log.t(), seconds, rate, 1e3 * log.take_max_period_error(), log.overruns(),
+      return log.progress().status_text(seconds) +
+             fmt::format(" | {} | skew {:6.2f} ms | {}",
                          cam > 0 ? fmt::format("tracking, camera {}", cam) : std::string("searching        "),
                          1e3 * log.skew(), safety::to_string(supervisor.state()));
     });
