@@ -11,26 +11,9 @@
 
 #include <fmt/format.h>
 
+#include "identification/csv_line.hpp"
+
 namespace saccade::identification::calibration {
-namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string field;
-  while (std::getline(ss, field, ',')) out.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-}  // namespace
 
 std::map<std::string, PanTiltAngles> load_pan_tilt_angles(const std::filesystem::path& csv) {
   const std::string name = csv.string();
@@ -41,7 +24,7 @@ std::map<std::string, PanTiltAngles> load_pan_tilt_angles(const std::filesystem:
   std::vector<std::string> header;
   while (header.empty() && std::getline(in, line)) {
     ++line_number;
-    if (!trim(line).empty()) header = split(line);
+    if (!is_blank_csv_line(line)) header = split_csv_line(line);
   }
   if (header.empty()) throw std::runtime_error(fmt::format("{}: empty angles CSV (expected a header file,pan_rad,tilt_rad)", name));
   const auto column = [&](const std::string& key) {
@@ -57,8 +40,8 @@ std::map<std::string, PanTiltAngles> load_pan_tilt_angles(const std::filesystem:
   std::map<std::string, PanTiltAngles> out;
   while (std::getline(in, line)) {
     ++line_number;
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> f = split(line);
+    if (is_blank_csv_line(line)) continue;
+    const std::vector<std::string> f = split_csv_line(line);
     if (f.size() < needed) {
       throw std::runtime_error(fmt::format("{}:{}: expected {} fields, got {}", name, line_number, header.size(), f.size()));
     }

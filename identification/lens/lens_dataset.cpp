@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "model/config/yaml_config.hpp"
+#include "identification/csv_line.hpp"
 #include "model/scene/renderer.hpp"
 
 namespace saccade::identification::lens {
@@ -22,22 +23,6 @@ namespace saccade::identification::lens {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string field;
-  while (std::getline(ss, field, ',')) out.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
 
 double parse_number(const std::string& text, const std::string& where, const char* column) {
   size_t used = 0;
@@ -73,7 +58,7 @@ LensDataset read_lens_dataset(const std::string& directory) {
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open the dataset index", index));
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: empty index (expected a header)", index));
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, size_t> column;
   for (size_t i = 0; i < header.size(); ++i) {
     const std::string& name = header[i];
@@ -87,9 +72,9 @@ LensDataset read_lens_dataset(const std::string& directory) {
     if (!column.count(required)) throw std::runtime_error(fmt::format("{}:1: missing column '{}'", index, required));
   }
   for (int number = 2; std::getline(in, line); ++number) {
-    if (trim(line).empty()) continue;
+    if (is_blank_csv_line(line)) continue;
     const std::string where = fmt::format("{}:{}", index, number);
-    const std::vector<std::string> fields = split(line);
+    const std::vector<std::string> fields = split_csv_line(line);
     if (fields.size() != header.size()) {
       throw std::runtime_error(fmt::format("{}: {} fields, the header has {}", where, fields.size(), header.size()));
     }

@@ -1,0 +1,17 @@
+// Splitting one line of the plain CSV files identification reads (lens datasets, pan-tilt angle
+// tables): comma-separated, no quoting, fields trimmed of blanks and a trailing CR.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace saccade::identification {
+
+/// The trimmed fields of `line`; a trailing comma yields a final empty field, so a missing
+/// value is seen as one rather than silently dropped.
+std::vector<std::string> split_csv_line(const std::string& line);
+
+/// Whether `line` holds nothing but blanks (a blank line is skipped, not a record).
+bool is_blank_csv_line(const std::string& line);
+
+}  // namespace saccade::identification
