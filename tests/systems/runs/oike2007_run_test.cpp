@@ -23,6 +23,7 @@
 #include "model/config/yaml_config.hpp"
 #include "systems/oike2007/oike_system.hpp"
 #include "systems/runs/hardware_run.hpp"
+#include "run_test_support.hpp"
 
 namespace saccade::systems {
 namespace {
@@ -30,26 +31,9 @@ namespace {
 const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
 const std::string kHw = kSrc + "/configs/hw/";
 
-std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("saccade_oike_run_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch(const std::string& name) { return testing::scratch_dir("oike_run_" + name); }
 
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A shipped config with its relative paths made absolute and the status line off.
-std::string shipped(const std::string& name) {
-  std::string text = read(kHw + name);
-  text = std::regex_replace(text, std::regex("\\.\\./oike2007/"), kSrc + "/configs/oike2007/");
-  return std::regex_replace(text, std::regex("status_line: true"), "status_line: false");
-}
+std::string shipped(const std::string& name) { return testing::shipped_hw_config(name); }
 
 std::filesystem::path write_config(const std::filesystem::path& dir, const std::string& text) {
   const auto path = dir / "run.yaml";
@@ -59,7 +43,7 @@ std::filesystem::path write_config(const std::filesystem::path& dir, const std::
 
 // log.csv as columns by header name.
 std::map<std::string, std::vector<double>> read_csv(const std::filesystem::path& p) {
-  std::istringstream in(read(p));
+  std::istringstream in(testing::read_text(p));
   std::string line;
   std::getline(in, line);
   std::vector<std::string> names;
@@ -101,7 +85,7 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
   // The shipped config, on a copy of pendulum.yaml rendered without motion blur and defocus:
   // with them, two 640 x 480 renders per frame period do not keep up on a small loaded
   // machine (frames two to nine periods old). Scene, cameras, tracker and gains are the file's.
-  std::string world = read(kSrc + "/configs/oike2007/pendulum.yaml");
+  std::string world = testing::read_text(kSrc + "/configs/oike2007/pendulum.yaml");
   world = std::regex_replace(world, std::regex("render:\\n  max_subsamples: 8\\n  subsample_pixels: 2.0\\n"),
                              "render:\n  max_subsamples: 1\n  motion_blur: false\n  defocus: false\n");
   ASSERT_NE(world.find("motion_blur: false"), std::string::npos);
@@ -115,7 +99,7 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
   const auto run = load_hardware_run(write_config(dir, text).string());
   ASSERT_NO_THROW(run->run(dir, 2.0));
   for (const char* f : {"log.csv", "loop_stats.json", "summary.json", "run.log"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
-  const auto summary = nlohmann::json::parse(read(dir / "summary.json"));
+  const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
   EXPECT_EQ(summary["stop_reason"], "completed") << summary.dump();
   EXPECT_EQ(summary["run_log_records"].get<long long>(), summary["cycles"].get<long long>());
 

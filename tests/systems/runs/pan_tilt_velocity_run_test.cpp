@@ -23,6 +23,7 @@
 #include "hw/devsim/ptu_simulator.hpp"
 #include "model/config/yaml_config.hpp"
 #include "systems/runs/hardware_run.hpp"
+#include "run_test_support.hpp"
 
 namespace saccade::systems {
 namespace {
@@ -39,12 +40,7 @@ bool eventually(const std::function<bool()>& f, std::chrono::milliseconds bound 
   return f();
 }
 
-std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("saccade_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch(const std::string& name) { return testing::scratch_dir(name); }
 
 std::string config_text(const std::string& uri, double period, double pan_limit, double tilt_limit, double v_max, double a_max,
                         double amplitude, double frequency, const std::string& action = "clamp") {

@@ -14,34 +14,21 @@
 
 #include "model/config/yaml_config.hpp"
 #include "systems/runs/hardware_run.hpp"
+#include "run_test_support.hpp"
 
 namespace saccade::systems {
 namespace {
 
 const std::string kHw = std::string(SACCADE_SOURCE_DIR) + "/configs/hw/";
 
-std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("saccade_zhao_run_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::filesystem::path scratch(const std::string& name) { return testing::scratch_dir("zhao_run_" + name); }
 
 // The shipped sim config with the camera list replaced and the paths made absolute.
 std::string sim_config_with(const std::string& cameras) {
-  std::string text = read(kHw + "zhao2011_sim.yaml");
-  text = std::regex_replace(text, std::regex("\\.\\./zhao2011/"), std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/");
+  std::string text = testing::shipped_hw_config("zhao2011_sim.yaml");
   if (!cameras.empty()) {
     text = std::regex_replace(text, std::regex("cameras:\\n(  - \\{name: cam\\d, uri: \"sim:cam\\d\"\\}\\n){4}"), cameras);
   }
-  text = std::regex_replace(text, std::regex("status_line: true"), "status_line: false");
   return text;
 }
 
@@ -62,12 +49,12 @@ TEST(Zhao2011Run, SimulatedHardwareRunCompletesInsideTheLimits) {
   ASSERT_NO_THROW(run->run(dir, 0.5));
   ASSERT_TRUE(std::filesystem::exists(dir / "log.csv"));
   ASSERT_TRUE(std::filesystem::exists(dir / "loop_stats.json"));
-  const auto summary = nlohmann::json::parse(read(dir / "summary.json"));
+  const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
   EXPECT_EQ(summary["stop_reason"], "completed") << summary.dump();
   EXPECT_GT(summary["cycles"].get<long long>(), 0);
   EXPECT_GT(summary["camera_set"]["reads"].get<long long>(), 0);
   // Every measured angle is inside the configured limits (pan +-1.2, tilt +-0.6 rad).
-  std::istringstream csv(read(dir / "log.csv"));
+  std::istringstream csv(testing::read_text(dir / "log.csv"));
   std::string line;
   std::getline(csv, line);
   int rows = 0;
