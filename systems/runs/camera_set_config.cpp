@@ -59,4 +59,16 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
   return out;
 }
 
+nlohmann::json camera_uri_figures(const CameraSetConfig& config) {
+  nlohmann::json uris = nlohmann::json::object();
+  for (const auto& c : config.cameras) uris[c.name] = c.uri;
+  return uris;
+}
+
+nlohmann::json camera_set_figures(const hw::camera::FrameSet& set) {
+  return {{"reads", set.cycles()},
+          {"reads_with_stale_frames", set.stale_cycles()},
+          {"worst_skew_s", hw::to_seconds(set.worst_skew())}};
+}
+
 }  // namespace saccade::systems

@@ -10,6 +10,8 @@
 // Everything is checked when the config is read, before any device is opened.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -31,5 +33,10 @@ struct CameraSetConfig {
 /// @throws model::config::ConfigError naming file and key (a malformed URI names the camera).
 CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, const std::vector<std::string>& names,
                                        const std::string& why);
+
+/// summary.json's `cameras`: name -> URI.
+[[nodiscard]] nlohmann::json camera_uri_figures(const CameraSetConfig& config);
+/// summary.json's `camera_set`: reads, reads with a stale frame, the worst skew [s].
+[[nodiscard]] nlohmann::json camera_set_figures(const hw::camera::FrameSet& set);
 
 }  // namespace saccade::systems

@@ -19,7 +19,7 @@
 // (finite commands and positions) and then the SafetySupervisor. The supervisor's limits are
 // programmed into units that take them (Dynamixel) and intersected with the ones a unit
 // reports (PTU). A HaltGuard halts the unit on any exception; SIGINT/SIGTERM stop the loop,
-// which halts the unit. Writes log.csv, loop_stats.json, summary.md/json.
+// which halts the unit. Writes run.log (crash-safe), log.csv, loop_stats.json, summary.md/json.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -32,18 +32,17 @@
 #include <thread>
 
 #include "hw/clock.hpp"
-#include "hw/fixed_rate_loop.hpp"
 #include "hw/pan_tilt_loop_device.hpp"
 #include "hw/pan_tilt_uri.hpp"
 #include "hw/safety/halt_guard.hpp"
 #include "hw/safety/safety_supervisor.hpp"
 #include "hw/safety/velocity_pattern.hpp"
-#include "hw/signal_stop.hpp"
 #include "model/diagram_builder.hpp"
 #include "systems/runs/hardware_run.hpp"
 #include "systems/runs/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
+#include "systems/runs/supervised_loop.hpp"
 #include "systems/summary.hpp"
 
 namespace saccade::systems {
@@ -125,30 +124,14 @@ class PanTiltVelocityRun final : public HardwareRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-
-    const auto& pan = safety_.axes[0].limits;
-    const auto& tilt = safety_.axes[1].limits;
-    const hw::PanTiltLimits host{pan.position_min, pan.position_max, tilt.position_min, tilt.position_max,
-                                 pan.velocity_max, tilt.velocity_max};
-    auto device = hw::PanTiltLoopDevice::from_uri(uri_, kDevice, host);
+    auto device = hw::PanTiltLoopDevice::from_uri(uri_, kDevice, host_limits(safety_));
     safety::HaltGuard halt_guard({device.get()});
-
     hw::SteadyClock clock(hw::from_seconds(loop_.spin_margin));
-    hw::FixedRateLoop loop(diagram, {device.get()}, clock, loop_);
-    auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
-    safety::SafetySupervisor& supervisor = *owned;
-    loop.add_filter(std::move(owned));
+    SupervisedLoop supervised(diagram, {device.get()}, clock, loop_, safety_);
+    const safety::SafetySupervisor& supervisor = supervised.supervisor();
     GazeLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, diagram->output_locator("pattern.rate_command"),
-                device->state_index("angle"), device->command_index("rate_command"), supervisor, loop.period());
-    loop.set_observer(&log);
-    hw::SignalStop signals;
-    loop.set_stop_flag(&hw::SignalStop::flag());
-    try {
-      loop.configure();
-      loop.activate();
-    } catch (const std::exception& e) {
-      throw std::runtime_error(fmt::format("pan_tilt_velocity: cannot start {}: {} (nothing was moved)", uri_, e.what()));
-    }
+                device->state_index("angle"), device->command_index("rate_command"), supervisor, supervised.loop().period());
+    supervised.start(fmt::format("pan_tilt_velocity: cannot start {}", uri_), out);
     for (int i = 0; i < 2; ++i) {
       const auto& l = supervisor.effective_limits(i);
       fmt::print("{} limits in use: [{:.4f}, {:.4f}] rad, {:.3f} rad/s, {:.3f} rad/s^2\n", safety_.axes[static_cast<size_t>(i)].name,
@@ -157,7 +140,7 @@ class PanTiltVelocityRun final : public HardwareRun {
     RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       return log.progress().status_text(seconds) + fmt::format(" | supervisor {:<16}", safety::to_string(supervisor.state()));
     });
-    const hw::LoopResult result = loop.run_for(seconds);
+    const hw::LoopResult result = supervised.run_for(seconds, log);
     status.stop();
 
     // Results are written whatever stopped the loop.
@@ -168,8 +151,7 @@ class PanTiltVelocityRun final : public HardwareRun {
                          safety::to_string(static_cast<safety::SupervisorState>(r.supervisor)));
     }
     write_file_atomically(out / "log.csv", csv);
-    hw::write_loop_stats_json(loop.stats(), (out / "loop_stats.json").string());
-    fmt::print("{}\n", hw::format_loop_stats(loop.stats()));
+    supervised.write_loop_stats(out);
     const safety::SafetyCounters& c = supervisor.counters();
     fmt::print("supervisor: {} velocity clamps, {} acceleration clamps, {} braking-limited, {} stale cycles, {} trips\n",
                c.velocity_clamps, c.acceleration_clamps, c.braking_limited, c.stale_cycles, c.trips);
@@ -180,26 +162,13 @@ class PanTiltVelocityRun final : public HardwareRun {
     summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
     summary.figures["stop_message"] = result.message;
     summary.figures["cycles"] = static_cast<long long>(log.rows().size());
-    summary.figures["supervisor"] = {{"state", std::string(safety::to_string(supervisor.state()))},
-                                     {"fault", std::string(supervisor.fault_message())},
-                                     {"velocity_clamps", c.velocity_clamps},
-                                     {"acceleration_clamps", c.acceleration_clamps},
-                                     {"braking_limited", c.braking_limited},
-                                     {"stale_cycles", c.stale_cycles},
-                                     {"trips", c.trips}};
+    summary.figures["run_log_records"] = supervised.run_log_records();
+    summary.figures["supervisor"] = supervised.supervisor_figures();
     summary.notes.push_back("log.csv: the pattern's request, the supervised command and the measured angles per cycle; "
+                            "run.log: every cycle's exported outputs and timing (crash-safe); "
                             "loop timing in loop_stats.json; the supervisor's rules in docs/safety.md.");
     write_summary(summary, out);
-    if (supervisor.faulted()) {
-      fmt::print(stderr,
-                 "SAFETY FAULT (latched): {}\n  The unit was halted. The supervisor stays in fault until reset "
-                 "(SafetySupervisor::reset_fault()); fix the cause before the next run.\n",
-                 supervisor.fault_message());
-    }
-    if (result.safe_stop()) {
-      throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason),
-                                           result.t, result.device, result.message));
-    }
+    supervised.finish(result);
   }
 
  private:

@@ -16,15 +16,13 @@
 
 #include "controllers/joint_servo.hpp"
 #include "hw/clock.hpp"
-#include "hw/fixed_rate_loop.hpp"
-#include "hw/runlog/loop_run_log.hpp"
-#include "hw/signal_stop.hpp"
 #include "hw/simulated_motor_device.hpp"
 #include "model/diagram_builder.hpp"
 #include "model/plants/dc_motor.hpp"
 #include "model/primitives/sources.hpp"
 #include "systems/runs/hardware_run.hpp"
 #include "systems/runs/run_kinds.hpp"
+#include "systems/runs/supervised_loop.hpp"
 #include "systems/summary.hpp"
 #include "verification/step_info.hpp"
 
@@ -62,20 +60,6 @@ class StepLog final : public hw::CycleObserver {
   model::PortLocator reference_, voltage_;
   int angle_input_ = 0;
   std::vector<Row> rows_;
-};
-
-/// Forwards each cycle to two observers (the summary's in-memory log and the run log).
-class ObserverPair final : public hw::CycleObserver {
- public:
-  ObserverPair(hw::CycleObserver* a, hw::CycleObserver* b) : a_(a), b_(b) {}
-  void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx, const std::vector<hw::LoopDevice*>& d) noexcept override {
-    a_->on_cycle(r, ctx, d);
-    b_->on_cycle(r, ctx, d);
-  }
-
- private:
-  hw::CycleObserver* a_;
-  hw::CycleObserver* b_;
 };
 
 class ServoStepRun final : public HardwareRun {
@@ -122,18 +106,12 @@ class ServoStepRun final : public HardwareRun {
 
     hw::SteadyClock clock(hw::from_seconds(loop_.spin_margin));
     hw::SimulatedMotorDevice motor("motor", std::make_shared<model::plants::DcMotorAxis>(motor_), clock);
-    hw::FixedRateLoop loop(diagram, {&motor}, clock, loop_);
+    SupervisedLoop looped(diagram, {&motor}, clock, loop_, std::nullopt);
     StepLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, 0, diagram->exported_input_index("angle"),
                 diagram->exported_output_index("voltage"));
     log.bind(*diagram);
-    hw::runlog::LoopRunLog run_log((out / "run.log").string(), *diagram);
-    ObserverPair observers(&log, &run_log);
-    loop.set_observer(&observers);
-    hw::SignalStop signals;
-    loop.set_stop_flag(&hw::SignalStop::flag());
-    loop.configure();
-    loop.activate();
-    const hw::LoopResult result = loop.run_for(seconds);
+    looped.start("servo_step: cannot start", out);
+    const hw::LoopResult result = looped.run_for(seconds, log);
 
     // Results are written whatever stopped the loop.
     std::string csv = "t,reference,angle,voltage,wake_latency_s,execution_s\n";
@@ -141,14 +119,14 @@ class ServoStepRun final : public HardwareRun {
       csv += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g},{:.3e},{:.3e}\n", r.t, r.reference, r.angle, r.voltage, r.wake_latency, r.execution);
     }
     write_file_atomically(out / "log.csv", csv);
-    hw::write_loop_stats_json(loop.stats(), (out / "loop_stats.json").string());
-    fmt::print("{}\n", hw::format_loop_stats(loop.stats()));
+    looped.write_loop_stats(out);
 
     Summary summary;
     summary.title = "Joint-servo step on the fixed-rate loop (simulated motor device)";
     summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
     summary.figures["stop_message"] = result.message;
     summary.figures["cycles"] = static_cast<long long>(log.rows().size());
+    summary.figures["run_log_records"] = looped.run_log_records();
     std::vector<double> ts, ys;
     for (const auto& r : log.rows()) {
       if (r.t + 1e-12 < step_time_) continue;
@@ -170,10 +148,7 @@ class ServoStepRun final : public HardwareRun {
     summary.notes.push_back("Step metrics from the angle the loop read at each cycle (MATLAB / python-control "
                             "step_info definitions); loop timing in loop_stats.json.");
     write_summary(summary, out);
-    if (result.safe_stop()) {
-      throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason),
-                                           result.t, result.device, result.message));
-    }
+    looped.finish(result);
   }
 
  private:

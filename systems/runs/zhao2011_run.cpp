@@ -24,9 +24,9 @@
 // angle_command -> pan_tilt.angle_command; the unit's own position loop plays the JointServo)
 // and reports its angle (pan_tilt.angle -> exported input angle -> vision.angles,
 // controller.angles). The velocity observer feeds only the servo in simulation, so it is not
-// part of this diagram. Writes log.csv, loop_stats.json, summary.md/json.
+// part of this diagram. Writes run.log (crash-safe, every cycle), log.csv, loop_stats.json,
+// summary.md/json.
 #include <fmt/format.h>
-#include <opencv2/core/utility.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -39,12 +39,10 @@
 #include "hw/camera/camera_uri.hpp"
 #include "hw/clock.hpp"
 #include "hw/devsim/devsim_pan_tilt.hpp"
-#include "hw/fixed_rate_loop.hpp"
 #include "hw/pan_tilt_loop_device.hpp"
 #include "hw/pan_tilt_uri.hpp"
 #include "hw/safety/halt_guard.hpp"
 #include "hw/safety/safety_supervisor.hpp"
-#include "hw/signal_stop.hpp"
 #include "model/diagram_builder.hpp"
 #include "systems/runs/camera_set_config.hpp"
 #include "systems/runs/hardware_run.hpp"
@@ -52,6 +50,7 @@
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
+#include "systems/runs/supervised_loop.hpp"
 #include "systems/summary.hpp"
 #include "systems/zhao2011/zhao2011_system.hpp"
 
@@ -181,25 +180,10 @@ class Zhao2011HardwareRun final : public HardwareRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-    const auto& pan = safety_.axes[0].limits;
-    const auto& tilt = safety_.axes[1].limits;
-    const hw::PanTiltLimits host{pan.position_min, pan.position_max, tilt.position_min, tilt.position_max,
-                                 pan.velocity_max, tilt.velocity_max};
-    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTilt, host);
+    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTilt, host_limits(safety_));
     safety::HaltGuard halt_guard({unit.get()});
     hw::SteadyClock clock(hw::from_seconds(loop_.spin_margin));
-
-    // With sim: cameras, OpenCV's one shared worker pool would serve both the render threads
-    // and the loop's vision block, and the loop then waits behind render jobs (measured here:
-    // single cycles of 0.4-0.55 s at 500 Hz). The render threads are the parallelism, so
-    // OpenCV runs serially in each thread for the run (restored afterwards).
-    struct OpenCvThreads {
-      int saved = cv::getNumThreads();
-      explicit OpenCvThreads(bool serial) {
-        if (serial) cv::setNumThreads(1);
-      }
-      ~OpenCvThreads() { cv::setNumThreads(saved); }
-    } opencv_threads(world_.has_value());
+    const SerialOpenCvScope opencv_threads(world_.has_value());
     std::shared_ptr<const hw::sim::SimulatedWorld> world;
     if (world_) {
       auto* sim_unit = dynamic_cast<hw::devsim::DevsimPanTilt*>(&unit->unit());
@@ -208,20 +192,11 @@ class Zhao2011HardwareRun final : public HardwareRun {
     }
     auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, camera_set_.cameras, clock, camera_set_.options, world);
 
-    hw::FixedRateLoop loop(diagram, {cams.get(), unit.get()}, clock, loop_);
-    auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
-    safety::SafetySupervisor& supervisor = *owned;
-    loop.add_filter(std::move(owned));
-    TrackingLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, *diagram, *cams, *unit, loop.period());
-    loop.set_observer(&log);
-    hw::SignalStop signals;
-    loop.set_stop_flag(&hw::SignalStop::flag());
-    try {
-      loop.configure();
-      loop.activate();
-    } catch (const std::exception& e) {
-      throw std::runtime_error(fmt::format("zhao2011: cannot start: {} (nothing was moved)", e.what()));
-    }
+    SupervisedLoop supervised(diagram, {cams.get(), unit.get()}, clock, loop_, safety_);
+    const safety::SafetySupervisor& supervisor = supervised.supervisor();
+    TrackingLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, *diagram, *cams, *unit,
+                    supervised.loop().period());
+    supervised.start("zhao2011: cannot start", out);
     RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       const int cam = log.tracking_camera();
       return log.progress().status_text(seconds) +
@@ -229,7 +204,7 @@ class Zhao2011HardwareRun final : public HardwareRun {
                          cam > 0 ? fmt::format("tracking, camera {}", cam) : std::string("searching        "),
                          1e3 * log.skew(), safety::to_string(supervisor.state()));
     });
-    const hw::LoopResult result = loop.run_for(seconds);
+    const hw::LoopResult result = supervised.run_for(seconds, log);
     status.stop();
 
     std::string csv = "t,angle_pan,angle_tilt,command_pan,command_tilt,x,y,z,camera,valid,max_skew_s,stale_cameras,wake_latency_s,execution_s\n";
@@ -239,37 +214,26 @@ class Zhao2011HardwareRun final : public HardwareRun {
                          r.wake, r.exec);
     }
     write_file_atomically(out / "log.csv", csv);
-    hw::write_loop_stats_json(loop.stats(), (out / "loop_stats.json").string());
-    fmt::print("{}\n", hw::format_loop_stats(loop.stats()));
-    const hw::camera::FrameSet& set = cams->frame_set();
+    supervised.write_loop_stats(out);
     long long tracked = 0;
     for (const auto& r : log.rows()) tracked += r.valid > 0.5 ? 1 : 0;
 
     Summary summary;
     summary.title = "Zhao et al. 2011 four-camera tracking head in the fixed-rate loop";
     summary.figures["pan_tilt"] = pan_tilt_;
-    nlohmann::json cam_uris;
-    for (const auto& c : camera_set_.cameras) cam_uris[c.name] = c.uri;
-    summary.figures["cameras"] = cam_uris;
+    summary.figures["cameras"] = camera_uri_figures(camera_set_);
     summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
     summary.figures["stop_message"] = result.message;
     summary.figures["cycles"] = static_cast<long long>(log.rows().size());
     summary.figures["cycles_with_valid_stereo"] = tracked;
-    summary.figures["camera_set"] = {{"reads", set.cycles()},
-                                     {"reads_with_stale_frames", set.stale_cycles()},
-                                     {"worst_skew_s", hw::to_seconds(set.worst_skew())}};
-    summary.figures["supervisor"] = {{"state", std::string(safety::to_string(supervisor.state()))},
-                                     {"fault", std::string(supervisor.fault_message())},
-                                     {"position_clamps", supervisor.counters().position_clamps},
-                                     {"velocity_clamps", supervisor.counters().velocity_clamps},
-                                     {"trips", supervisor.counters().trips}};
+    summary.figures["run_log_records"] = supervised.run_log_records();
+    summary.figures["camera_set"] = camera_set_figures(cams->frame_set());
+    summary.figures["supervisor"] = supervised.supervisor_figures();
     summary.notes.push_back("log.csv: measured and commanded angles, the stereo position (eq. 14), the selected camera "
-                            "(eq. 7), the camera set's skew and stale count, and the loop timing per cycle.");
+                            "(eq. 7), the camera set's skew and stale count, and the loop timing per cycle; run.log: "
+                            "every cycle's exported inputs and outputs and timing (crash-safe, `saccade replay`).");
     write_summary(summary, out);
-    if (result.safe_stop()) {
-      throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason),
-                                           result.t, result.device, result.message));
-    }
+    supervised.finish(result);
   }
 
  private:

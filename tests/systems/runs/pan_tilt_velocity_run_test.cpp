@@ -95,6 +95,13 @@ void check_run(const std::filesystem::path& out, double pan_limit, double tilt_l
   ASSERT_TRUE(std::filesystem::exists(out / "summary.json"));
   const auto rows = read_log(out / "log.csv");
   ASSERT_GT(rows.size(), 10u);
+  {
+    // run.log (crash-safe) holds every executed cycle, one per log.csv row.
+    std::ifstream in(out / "summary.json");
+    const auto summary = nlohmann::json::parse(in);
+    EXPECT_TRUE(std::filesystem::exists(out / "run.log"));
+    EXPECT_EQ(summary.at("run_log_records").get<long long>(), static_cast<long long>(rows.size()));
+  }
   const double margin = tolerance + v_max * worst_extra_coast(out);
   bool limited = false;
   for (const LogRow& r : rows) {
@@ -174,6 +181,7 @@ TEST(PanTiltVelocityRun, MissingDeviceIsNamedAndNothingMoves) {
     EXPECT_NE(m.find("nothing was moved"), std::string::npos) << m;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "log.csv")) << "no run took place";
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.log")) << "no cycle ran";
   std::filesystem::remove_all(dir);
 }
 

@@ -53,6 +53,9 @@ TEST(Zhao2011Run, SimulatedHardwareRunCompletesInsideTheLimits) {
   EXPECT_EQ(summary["stop_reason"], "completed") << summary.dump();
   EXPECT_GT(summary["cycles"].get<long long>(), 0);
   EXPECT_GT(summary["camera_set"]["reads"].get<long long>(), 0);
+  // run.log (crash-safe) holds every executed cycle.
+  EXPECT_TRUE(std::filesystem::exists(dir / "run.log"));
+  EXPECT_EQ(summary["run_log_records"].get<long long>(), summary["cycles"].get<long long>());
   // Every measured angle is inside the configured limits (pan +-1.2, tilt +-0.6 rad).
   std::istringstream csv(testing::read_text(dir / "log.csv"));
   std::string line;
@@ -89,6 +92,7 @@ TEST(Zhao2011Run, MissingCameraIsNamedAndNothingMoves) {
     EXPECT_NE(m.find("nothing was moved"), std::string::npos) << m;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "log.csv")) << "no run took place";
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.log")) << "no cycle ran";
   std::filesystem::remove_all(dir);
 }
 

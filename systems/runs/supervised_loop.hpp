@@ -1,0 +1,92 @@
+// What every `saccade run` kind does around its own blocks and devices, in one place so the
+// kinds differ only where their systems do:
+//   - the fixed-rate loop (hw/fixed_rate_loop.hpp) with the safety supervisor as its command
+//     filter (none for servo_step, whose only device is a simulated motor) and SIGINT/SIGTERM
+//     as its stop flag;
+//   - a start-up (configure + activate) whose failure names what failed and says that nothing
+//     moved, and the crash-safe run.log (hw/runlog/) opened only once every device is active,
+//     so a missing run.log shows that no cycle, hence no command, ran;
+//   - every executed cycle handed to the kind's own per-cycle log and to run.log;
+//   - the common outputs: loop_stats.json, the supervisor's figures for summary.json, and the
+//     verdict (a latched fault printed, a safe stop thrown) after the kind has written its own.
+// The caller keeps a HaltGuard over its actuators for the whole run (declared before this),
+// so every exit path, exceptions included, stops them.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hw/fixed_rate_loop.hpp"
+#include "hw/pan_tilt_device.hpp"
+#include "hw/runlog/loop_run_log.hpp"
+#include "hw/safety/safety_supervisor.hpp"
+#include "hw/signal_stop.hpp"
+
+namespace saccade::systems {
+
+/// The host-side limits a pan-tilt unit is opened with: the supervisor's first pan and tilt
+/// axes (every kind gives all its units the same limits).
+[[nodiscard]] hw::PanTiltLimits host_limits(const hw::safety::SafetyConfig& safety);
+
+/// OpenCV on one thread for the lifetime of this object (restored afterwards). With sim:
+/// cameras OpenCV's one shared worker pool would serve both the render threads and the loop's
+/// vision blocks, and the loop then waits behind render jobs (measured at 500 Hz: single
+/// cycles of 0.4-0.55 s); the render threads are the parallelism.
+class SerialOpenCvScope {
+ public:
+  explicit SerialOpenCvScope(bool serial);
+  ~SerialOpenCvScope();
+  SerialOpenCvScope(const SerialOpenCvScope&) = delete;
+  SerialOpenCvScope& operator=(const SerialOpenCvScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+class SupervisedLoop {
+ public:
+  /// `devices` in loop order (not owned; they must outlive this). Without `safety` the loop
+  /// runs with its guard rules only.
+  SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<hw::LoopDevice*> devices, hw::Clock& clock,
+                 const hw::LoopConfig& config, std::optional<hw::safety::SafetyConfig> safety);
+  ~SupervisedLoop();
+  SupervisedLoop(const SupervisedLoop&) = delete;
+  SupervisedLoop& operator=(const SupervisedLoop&) = delete;
+
+  /// Configures and activates every device, then opens `out_dir`/run.log.
+  /// @throws std::runtime_error "<what>: <the device's error> (nothing was moved)".
+  void start(const std::string& what, const std::filesystem::path& out_dir);
+
+  /// Runs for `seconds` (after start()); `observer` and run.log see every executed cycle.
+  hw::LoopResult run_for(double seconds, hw::CycleObserver& observer);
+
+  [[nodiscard]] hw::FixedRateLoop& loop() { return loop_; }
+  [[nodiscard]] const hw::FixedRateLoop& loop() const { return loop_; }
+  /// @throws std::logic_error if the loop runs without a supervisor.
+  [[nodiscard]] const hw::safety::SafetySupervisor& supervisor() const;
+  [[nodiscard]] long long run_log_records() const { return run_log_ ? run_log_->records() : 0; }
+
+  /// Writes `out_dir`/loop_stats.json and prints the loop statistics.
+  void write_loop_stats(const std::filesystem::path& out_dir) const;
+  /// The supervisor's state, latched fault and counters (summary.json's `supervisor`).
+  [[nodiscard]] nlohmann::json supervisor_figures() const;
+  /// Called last, after the kind has written its outputs: prints a latched safety fault and
+  /// @throws std::runtime_error if the loop safe-stopped (exit code 1 from `saccade run`).
+  void finish(const hw::LoopResult& result) const;
+
+ private:
+  class BothObservers;
+
+  hw::SignalStop signals_;
+  hw::FixedRateLoop loop_;
+  const hw::safety::SafetySupervisor* supervisor_ = nullptr;  // owned by loop_
+  std::unique_ptr<hw::runlog::LoopRunLog> run_log_;
+  std::unique_ptr<BothObservers> observers_;
+};
+
+}  // namespace saccade::systems
