@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,15 @@ long to_long(std::string_view uri, std::string_view key, std::string_view v) {
   long out = 0;
   const auto r = std::from_chars(v.data(), v.data() + v.size(), out);
   if (r.ec != std::errc() || r.ptr != v.data() + v.size()) bad(uri, "'" + std::string(key) + "' is not an integer: '" + std::string(v) + "'");
+  return out;
+}
+
+double to_positive_double(std::string_view uri, std::string_view key, std::string_view v) {
+  double out = 0.0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), out);
+  if (r.ec != std::errc() || r.ptr != v.data() + v.size() || !std::isfinite(out) || out <= 0.0) {
+    bad(uri, "'" + std::string(key) + "' must be a positive number: '" + std::string(v) + "'");
+  }
   return out;
 }
 
@@ -132,6 +142,8 @@ std::unique_ptr<PanTiltDevice> make_pan_tilt(std::string_view uri, std::string_v
     c.name = std::string(name);
     if (!mode.empty()) c.mode = to_mode(uri, mode);
     if (!timeout.empty()) c.command_timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
+    const std::string accel = take("accel");
+    if (!accel.empty()) c.acceleration_rad_s2 = to_positive_double(uri, "accel", accel);
     std::unique_ptr<Transport> t;
     if (scheme == "ptu") {
       const std::string baud = take("baud");

@@ -5,7 +5,8 @@
 //   dynamixel:/dev/ttyUSB0?baud=4000000&ids=1,2  two X-series servos (pan ID, tilt ID)
 //   devsim+dynamixel:?ids=1,2                    simulated servos (DynamixelSimulator) on a pty
 //   devsim+ptu:                                  a simulated PTU (PtuSimulator) on a pty
-// Optional keys: mode=velocity|position, timeout_ms=<per reply>, and for dynamixel
+// Optional keys: mode=velocity|position, timeout_ms=<per reply>, for ptu accel=<rad/s^2>
+// (the acceleration PA/TA programmed at start-up and read back), and for dynamixel
 // watchdog_ms=<multiple of 20>. Defaults: PTU 38400 baud, Dynamixel 57600 baud (factory),
 // ids=1,2, velocity mode.
 // The devsim+ forms start the simulator on the master side of a pseudo-terminal (openpty)

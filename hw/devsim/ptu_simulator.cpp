@@ -10,8 +10,8 @@ namespace saccade::hw::devsim {
 
 PtuSimulator::PtuSimulator(PtuSimConfig config)
     : config_(std::move(config)),
-      pan_{'P', config_.pan_resolution, config_.pan_min, config_.pan_max},
-      tilt_{'T', config_.tilt_resolution, config_.tilt_min, config_.tilt_max},
+      pan_{'P', config_.pan_resolution, config_.pan_min, config_.pan_max, config_.accel},
+      tilt_{'T', config_.tilt_resolution, config_.tilt_min, config_.tilt_max, config_.accel},
       echo_(config_.echo),
       verbose_(config_.verbose) {
   start();
@@ -27,6 +27,8 @@ bool PtuSimulator::echo() const { std::lock_guard l(mutex_); return echo_; }
 bool PtuSimulator::verbose() const { std::lock_guard l(mutex_); return verbose_; }
 bool PtuSimulator::velocity_mode() const { std::lock_guard l(mutex_); return velocity_; }
 int PtuSimulator::halts() const { std::lock_guard l(mutex_); return halts_; }
+double PtuSimulator::pan_acceleration() const { std::lock_guard l(mutex_); return pan_.accel; }
+double PtuSimulator::tilt_acceleration() const { std::lock_guard l(mutex_); return tilt_.accel; }
 
 void PtuSimulator::set_position(double pan, double tilt) {
   std::lock_guard l(mutex_);
@@ -113,7 +115,7 @@ void PtuSimulator::execute(const std::string& token) {
       case 'X': return answer(token, true, std::to_string(a.max), "Maximum " + axis + " position is " + std::to_string(a.max));
       case 'U': return answer(token, true, std::to_string(config_.speed_max), "Maximum " + axis + " speed is " + std::to_string(config_.speed_max) + " positions/sec");
       case 'L': return answer(token, true, std::to_string(config_.speed_min), "Minimum " + axis + " speed is " + std::to_string(config_.speed_min) + " positions/sec");
-      case 'A': return answer(token, true, num(config_.accel), axis + " acceleration is " + num(config_.accel) + " positions/sec^2");
+      case 'A': return answer(token, true, num(a.accel), axis + " acceleration is " + num(a.accel) + " positions/sec^2");
       case 'P': {
         const long p = std::lround(a.pos);
         return answer(token, true, std::to_string(p), "Current " + axis + " position is " + std::to_string(p));
@@ -126,6 +128,11 @@ void PtuSimulator::execute(const std::string& token) {
     }
   }
   switch (q) {
+    case 'A': {
+      if (value <= 0) return answer(token, false, "", axis + " acceleration must be positive");
+      a.accel = static_cast<double>(value);
+      return answer(token, true, "", "");
+    }
     case 'S': {
       const long mag = std::labs(value);
       if (mag > config_.speed_max) {
@@ -163,7 +170,7 @@ void PtuSimulator::advance(double dt) {
   }
   for (Axis* a : {&pan_, &tilt_}) {
     if (velocity_) {
-      const double dv = config_.accel * dt;
+      const double dv = a->accel * dt;
       const double err = a->target_speed - a->speed;
       a->speed += std::abs(err) <= dv ? err : std::copysign(dv, err);
     } else {

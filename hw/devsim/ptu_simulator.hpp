@@ -20,7 +20,7 @@ struct PtuSimConfig {
   double pan_resolution = 185.1428, tilt_resolution = 185.1428;  ///< arc-seconds per position
   long pan_min = -3090, pan_max = 3090, tilt_min = -907, tilt_max = 604;
   long speed_max = 1985, speed_min = 31;  ///< positions/s (both axes)
-  double accel = 2000.0;                  ///< positions/s^2
+  double accel = 2000.0;                  ///< positions/s^2 at power-up (both axes; PA/TA set it)
   std::string banner;                     ///< sent once at start (power-up text)
 };
 
@@ -39,6 +39,9 @@ class PtuSimulator final : public PtySimulator {
   [[nodiscard]] bool verbose() const;
   [[nodiscard]] bool velocity_mode() const;
   [[nodiscard]] int halts() const;
+  /// Accelerations [positions/s^2] (PA / TA).
+  [[nodiscard]] double pan_acceleration() const;
+  [[nodiscard]] double tilt_acceleration() const;
   /// Places the axes (for tests that need known positions).
   void set_position(double pan, double tilt);
 
@@ -52,6 +55,7 @@ class PtuSimulator final : public PtySimulator {
     char letter;
     double resolution;
     long min, max;
+    double accel;  ///< positions/s^2
     double pos = 0.0, speed = 0.0, target_speed = 0.0, target_pos = 0.0, ps = 1000.0;
   };
   void execute(const std::string& token);

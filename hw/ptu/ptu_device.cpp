@@ -46,6 +46,9 @@ PtuDevice::PtuDevice(std::unique_ptr<Transport> transport, PtuConfig config)
   if (config_.command_timeout.count() <= 0) throw std::invalid_argument("ptu '" + config_.name + "': 'command_timeout' must be > 0");
   if (config_.startup_timeout.count() <= 0) throw std::invalid_argument("ptu '" + config_.name + "': 'startup_timeout' must be > 0");
   if (config_.max_failures <= 0) throw std::invalid_argument("ptu '" + config_.name + "': 'max_failures' must be > 0");
+  if (!std::isfinite(config_.acceleration_rad_s2) || config_.acceleration_rad_s2 < 0.0) {
+    throw std::invalid_argument("ptu '" + config_.name + "': 'acceleration_rad_s2' must be finite and >= 0");
+  }
 }
 
 PtuDevice::~PtuDevice() {
@@ -204,6 +207,34 @@ Status PtuDevice::startup_modes() {
   return Status::success();
 }
 
+Status PtuDevice::program_acceleration() {
+  if (!(config_.acceleration_rad_s2 > 0.0)) return Status::success();
+  const long pan = std::max(1L, std::lround(config_.acceleration_rad_s2 / pan_step_));
+  const long tilt = std::max(1L, std::lround(config_.acceleration_rad_s2 / tilt_step_));
+  CommandText t;
+  t.add("PA", pan);
+  t.end();
+  t.add("TA", tilt);
+  t.end();
+  Status s = exchange(t.view(), 2, config_.startup_timeout);
+  if (!s.ok()) {
+    return fail(std::string("ptu '") + name() + "': setting the acceleration (" + std::string(t.view()) + ") failed: " +
+                std::string(s.message));
+  }
+  double pa = 0.0, ta = 0.0;
+  s = query("PA", pa, config_.startup_timeout);
+  if (s.ok()) s = query("TA", ta, config_.startup_timeout);
+  if (!s.ok()) return fail(std::string("ptu '") + name() + "': start-up query 'PA'/'TA' failed: " + std::string(s.message));
+  params_.pan_acceleration = std::lround(pa);
+  params_.tilt_acceleration = std::lround(ta);
+  if (params_.pan_acceleration != pan || params_.tilt_acceleration != tilt) {
+    return fail(std::string("ptu '") + name() + "': the unit reports acceleration PA " + std::to_string(params_.pan_acceleration) +
+                " TA " + std::to_string(params_.tilt_acceleration) + " positions/s^2 after PA" + std::to_string(pan) + " TA" +
+                std::to_string(tilt));
+  }
+  return Status::success();
+}
+
 Status PtuDevice::on_configure() {
   const Status o = transport_->open();
   if (!o.ok()) return fail(std::string("ptu '") + name() + "': cannot open " + std::string(transport_->describe()) + ": " + std::string(o.message));
@@ -253,6 +284,12 @@ Status PtuDevice::on_configure() {
                           static_cast<double>(params_.tilt_min) * tilt_step_, static_cast<double>(params_.tilt_max) * tilt_step_,
                           static_cast<double>(params_.pan_speed_max) * pan_step_,
                           static_cast<double>(params_.tilt_speed_max) * tilt_step_};
+  s = program_acceleration();
+  if (!s.ok()) {
+    transport_->close();
+    link_ = Link{};
+    return s;
+  }
   CommandText t;
   if (config_.mode == PanTiltMode::kVelocity) {
     t.add("PS0 TS0 ");
@@ -283,6 +320,7 @@ Status PtuDevice::reconnect() {
   lines_.clear();
   link_ = next_link(link_, LinkEvent::kStarted, config_.max_failures);
   Status s = startup_modes();
+  if (s.ok()) s = program_acceleration();
   if (s.ok()) s = halt();
   if (!s.ok()) {
     link_ = Link{LinkState::kLost, link_.failures};

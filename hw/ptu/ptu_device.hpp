@@ -4,7 +4,11 @@
 //   ED (echo off) FT (terse) CV|CI (pure velocity | independent mode)
 //   PR TR (resolution, arc-seconds per position) PN PX TN TX (limits, positions)
 //   PU TU PL TL (upper / lower speed bounds, positions/s)
+//   with an acceleration set: PA<a> TA<a>, then PA TA read back (must be what was sent)
 //   velocity mode: PS0 TS0;   position mode: PS<PU> TS<TU> (move at the upper bound)
+// In velocity mode the unit ramps to every commanded speed at its acceleration (PA/TA; the
+// D46's factory 2000 positions/s^2 is 1.8 rad/s^2), so a loop that commands rates faster than
+// that ramp sees the unit lag; `acceleration_rad_s2` programs it (a reconnect restores it).
 // Conversions, with r = resolution * pi / (180 * 3600) [rad/position]:
 //   angle = positions * r,  rate = (positions/s) * r.
 // A speed command is rounded to the nearest position/s, saturated at the upper bound
@@ -38,6 +42,7 @@ struct PtuConfig {
   std::chrono::milliseconds command_timeout{100};   ///< per reply, real-time path
   std::chrono::milliseconds startup_timeout{1000};  ///< per reply, lifecycle path
   int max_failures = 3;                             ///< consecutive misses before the link is lost
+  double acceleration_rad_s2 = 0.0;                 ///< PA/TA to program [rad/s^2]; 0: keep the unit's
 };
 
 /// What the unit reported at start-up (raw units).
@@ -46,6 +51,7 @@ struct PtuParameters {
   long pan_min = 0, pan_max = 0, tilt_min = 0, tilt_max = 0;      ///< positions
   long pan_speed_max = 0, tilt_speed_max = 0;                     ///< positions/s
   long pan_speed_min = 0, tilt_speed_min = 0;                     ///< positions/s
+  long pan_acceleration = 0, tilt_acceleration = 0;               ///< positions/s^2 read back after PA/TA (0: not set)
 };
 
 /// Counters for diagnostics (never reset while configured).
@@ -104,6 +110,8 @@ class PtuDevice final : public PanTiltDevice {
   /// exchange() for a single query that must return a number.
   Status query(std::string_view command, double& value, std::chrono::milliseconds timeout);
   Status startup_modes();
+  /// Programs PA/TA from config_.acceleration_rad_s2 and reads both back (nothing if it is 0).
+  Status program_acceleration();
   bool resync();
   void on_event(LinkEvent e) { link_ = next_link(link_, e, config_.max_failures); }
   /// Reads and parses input until a line is complete; kOk, kTimeout or kClosed/kError.

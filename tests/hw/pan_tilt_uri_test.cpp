@@ -29,6 +29,16 @@ TEST(PanTiltUri, WorksEndToEndOnASimulatedUnit) {
   EXPECT_TRUE(sim.velocity_mode());
 }
 
+TEST(PanTiltUri, AccelKeyProgramsThePtu) {
+  devsim::PtuSimulator sim;
+  auto dev = make_pan_tilt("ptu:" + sim.port() + "?accel=2.5&timeout_ms=200");
+  const Status s = dev->configure();
+  ASSERT_TRUE(s.ok()) << s.message;
+  // 2.5 rad/s^2 / (185.1428 arc-seconds = 8.97598e-4 rad) = 2785.2 -> 2785 positions/s^2.
+  EXPECT_EQ(sim.pan_acceleration(), 2785.0);
+  EXPECT_EQ(sim.tilt_acceleration(), 2785.0);
+}
+
 TEST(PanTiltUri, BadUrisNameTheProblem) {
   auto expect_msg = [](const std::string& uri, const std::string& part) {
     try {
@@ -47,6 +57,9 @@ TEST(PanTiltUri, BadUrisNameTheProblem) {
   expect_msg("ptu+tcp://host", "missing ':port'");
   expect_msg("ptu:/dev/ttyUSB0?mode=torque", "'mode' must be velocity or position");
   expect_msg("/dev/ttyUSB0", "missing scheme");
+  expect_msg("ptu:/dev/ttyUSB0?accel=-3", "'accel' must be a positive number");
+  expect_msg("ptu:/dev/ttyUSB0?accel=fast", "'accel' must be a positive number");
+  expect_msg("dynamixel:/dev/ttyUSB0?accel=3", "unknown key 'accel'");
 }
 
 }  // namespace

@@ -39,13 +39,14 @@ bool eventually(const std::function<bool()>& f, std::chrono::milliseconds bound 
 struct Rig {
   PtuSimulator sim;
   PtuDevice dev;
-  explicit Rig(PtuSimConfig sc = {}, int max_failures = 5)
+  explicit Rig(PtuSimConfig sc = {}, int max_failures = 5, double acceleration_rad_s2 = 0.0)
       : sim(std::move(sc)),
         dev(std::make_unique<SerialTransport>(SerialConfig{sim.port(), 38400, false}), [&] {
           PtuConfig c;
           c.name = "ptu-sim";
           c.command_timeout = 200ms;
           c.max_failures = max_failures;
+          c.acceleration_rad_s2 = acceleration_rad_s2;
           return c;
         }()) {}
   void bring_up() {
@@ -66,6 +67,18 @@ TEST(PtuPty, StartupFromPowerUpModesWithBanner) {
   EXPECT_NEAR(r.dev.limits().pan_max, 3090 * kStep, 1e-9);
   EXPECT_NEAR(r.dev.limits().tilt_min, -907 * kStep, 1e-9);
   EXPECT_NEAR(r.dev.limits().tilt_rate_max, 1985 * kStep, 1e-9);
+}
+
+TEST(PtuPty, ProgrammedAccelerationDrivesTheMotionModel) {
+  Rig r({}, 5, 10.0);
+  EXPECT_EQ(r.sim.pan_acceleration(), 2000.0);  // the D46's factory value until configured
+  r.bring_up();
+  // 10 rad/s^2 / 8.97598e-4 rad = 11140.8 -> 11141 positions/s^2 on both axes.
+  EXPECT_EQ(r.sim.pan_acceleration(), 11141.0);
+  EXPECT_EQ(r.sim.tilt_acceleration(), 11141.0);
+  EXPECT_EQ(r.dev.parameters().pan_acceleration, 11141);
+  ASSERT_TRUE(r.dev.write_velocity(0.2, -0.1).ok());
+  EXPECT_TRUE(eventually([&] { return r.sim.pan_speed() == 223.0 && r.sim.tilt_speed() == -111.0; }));
 }
 
 TEST(PtuPty, EseriesLineEndings) {

@@ -38,14 +38,31 @@ std::vector<ScriptStep> startup_script() {
   };
 }
 
+// startup_script() with the acceleration programmed: PA/TA go after the bounds are read (the
+// resolution converts rad/s^2 to positions/s^2) and before the initial speed command.
+std::vector<ScriptStep> startup_script_with_acceleration(const char* pa_reply) {
+  auto s = startup_script();
+  const ScriptStep initial_speed = s.back();
+  s.pop_back();
+  // 10 rad/s^2 / (185.1428 arc-seconds = 8.97598e-4 rad) = 11140.8 -> 11141 positions/s^2.
+  s.push_back(ScriptStep::text("PA11141 TA11141 ", pa_reply));
+  if (std::string_view(pa_reply).find('!') == std::string_view::npos) {
+    s.push_back(ScriptStep::text("PA ", "* 11141\r"));
+    s.push_back(ScriptStep::text("TA ", "* 11141\r"));
+    s.push_back(initial_speed);
+  }
+  return s;
+}
+
 struct Fixture {
   ScriptedTransport* t = nullptr;
   std::unique_ptr<PtuDevice> dev;
-  explicit Fixture(std::vector<ScriptStep> script) {
+  explicit Fixture(std::vector<ScriptStep> script, double acceleration_rad_s2 = 0.0) {
     auto tr = std::make_unique<ScriptedTransport>(std::move(script));
     t = tr.get();
     PtuConfig c;
     c.name = "ptu-test";
+    c.acceleration_rad_s2 = acceleration_rad_s2;
     dev = std::make_unique<PtuDevice>(std::move(tr), c);
   }
 };
@@ -61,6 +78,30 @@ TEST(PtuDevice, StartupReadsResolutionLimitsAndBounds) {
   EXPECT_NEAR(l.tilt_min, -907 * kStepDeg * kDeg, 1e-6);  // -46.6 deg
   EXPECT_NEAR(l.pan_rate_max, 1985 * kStepDeg * kDeg, 1e-6);
   EXPECT_EQ(f.dev->parameters().pan_speed_min, 31);
+}
+
+TEST(PtuDevice, StartupProgramsTheAccelerationAndReadsItBack) {
+  Fixture f(startup_script_with_acceleration("*\r*\r"), 10.0);
+  ASSERT_TRUE(f.dev->configure().ok()) << f.t->mismatch();
+  EXPECT_TRUE(f.t->finished()) << f.t->mismatch();
+  EXPECT_EQ(f.dev->parameters().pan_acceleration, 11141);
+  EXPECT_EQ(f.dev->parameters().tilt_acceleration, 11141);
+}
+
+TEST(PtuDevice, RejectedAccelerationFailsStartUpNamingIt) {
+  Fixture f(startup_script_with_acceleration("! Pan acceleration out of range\r*\r"), 10.0);
+  const Status s = f.dev->configure();
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message.find("ptu 'ptu-test': setting the acceleration (PA11141 TA11141 )"), std::string::npos) << s.message;
+  EXPECT_NE(f.dev->state(), DeviceState::kInactive);
+}
+
+TEST(PtuDevice, NegativeOrNonFiniteAccelerationIsRefusedAtConstruction) {
+  for (double a : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    PtuConfig c;
+    c.acceleration_rad_s2 = a;
+    EXPECT_THROW(PtuDevice(std::make_unique<ScriptedTransport>(std::vector<ScriptStep>{}), c), std::invalid_argument);
+  }
 }
 
 TEST(PtuDevice, VelocitySessionConvertsSaturatesAndReadsEvents) {
