@@ -20,7 +20,9 @@ camera_set:
   policy: reuse_last
   max_stale_cycles: 3                      # a camera silent for 0.1 s stops the run
   first_frame_timeout_s: 2.0
-pan_tilt:
+pan_tilt:                                  # add &accel=<rad/s^2> to program PA/TA (the factory
+                                           # 2000 positions/s^2 is 1.8 rad/s^2); a stepper PTU
+                                           # loses steps if it is set beyond what the load allows
   left: "ptu:/dev/ttyUSB0?baud=38400"
   right: "ptu:/dev/ttyUSB1?baud=38400"
 initial_boxes:                             # px in the first frame: a centred 60 x 110 box

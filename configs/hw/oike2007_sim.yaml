@@ -20,9 +20,9 @@ camera_set:
   policy: reuse_last
   max_stale_cycles: 0
   first_frame_timeout_s: 10.0
-pan_tilt:
-  left: "devsim+ptu:"
-  right: "devsim+ptu:"
+pan_tilt:                                  # accel: PA/TA programmed at start-up [rad/s^2] =
+  left: "devsim+ptu:?accel=10"             # safety.*.max_acceleration_rad_s2, so the unit follows
+  right: "devsim+ptu:?accel=10"            # every supervised command (factory 1.8 rad/s^2 lags it)
 world:
   scene: ../oike2007/pendulum.yaml         # the same doll, pendulum, background and lenses
   cameras:

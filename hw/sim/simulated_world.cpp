@@ -36,6 +36,15 @@ const SimCamera* SimulatedWorld::find(std::string_view name) const {
   return nullptr;
 }
 
+std::optional<Eigen::Vector2d> SimulatedWorld::true_target_pixel(const SimCamera& camera, double s, size_t target) const {
+  const auto& targets = renderer_->scene().targets;
+  if (target >= targets.size()) return std::nullopt;
+  const Eigen::Vector3d p_W = targets[target].trajectory->at(s).p_W;
+  const PlatformAngles q = camera.platform->angles();
+  const Eigen::Isometry3d X_WC = camera.head->X_WC(camera.render.camera_number, q.pan, q.tilt);
+  return camera.head->camera(camera.render.camera_number).intrinsics.project(X_WC.inverse() * p_W);
+}
+
 std::string SimulatedWorld::camera_names() const {
   std::string out;
   for (const SimCamera& c : cameras_) out += (out.empty() ? "" : ", ") + c.name;

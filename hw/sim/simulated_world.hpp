@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,6 +54,12 @@ class SimulatedWorld {
   [[nodiscard]] Nanoseconds epoch() const { return Nanoseconds{epoch_.load()}; }
   /// Moves the scene's time origin (any thread).
   void set_epoch(Nanoseconds epoch) const { epoch_.store(epoch.count()); }
+
+  /// Ground truth for judging a run against this world: the pixel where the centre of scene
+  /// target `target` at scene time `s` projects in `camera`'s image, with the camera's
+  /// platform at its true angles now (camera.platform); nullopt if the centre is behind the
+  /// camera or there is no such target. Any thread; no allocation.
+  [[nodiscard]] std::optional<Eigen::Vector2d> true_target_pixel(const SimCamera& camera, double s, size_t target = 0) const;
 
  private:
   std::shared_ptr<const model::scene::SceneRenderer> renderer_;

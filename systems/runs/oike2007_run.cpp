@@ -30,7 +30,8 @@
 // becomes a unit (its state angle -> exported input angle_<side>, rate -> rate_<side>;
 // exported output rate_command_<side> -> its rate_command), the tracker gets the unit's angles
 // at the frame's exposure (exposure_angles_<side>, with the loop clock's `now` from the
-// loop_clock device), and the zoom lens is a constant: the FV-PTZ zoom and focus motors have no
+// loop_clock device), the PIDs get v_cam between the frames' exposures (exposure_rate_<side>),
+// and the zoom lens is a constant: the FV-PTZ zoom and focus motors have no
 // driver in hw/, so the focal length is held at the config's zoom.initial_focal_length and the
 // zoom/focus controller is not part of this diagram (docs/oike-hardware-run.md).
 //
@@ -40,7 +41,6 @@
 // epoch when the loop starts. Writes run.log (crash-safe, every cycle's exported
 // inputs and outputs), log.csv, loop_stats.json, summary.md/json.
 #include <fmt/format.h>
-#include <opencv2/core/utility.hpp>
 
 #include <array>
 #include <atomic>
@@ -54,13 +54,10 @@
 #include "hw/clock.hpp"
 #include "hw/devsim/devsim_pan_tilt.hpp"
 #include "hw/devsim/ptu_simulator.hpp"
-#include "hw/fixed_rate_loop.hpp"
 #include "hw/pan_tilt_loop_device.hpp"
 #include "hw/pan_tilt_uri.hpp"
-#include "hw/runlog/loop_run_log.hpp"
 #include "hw/safety/halt_guard.hpp"
 #include "hw/safety/safety_supervisor.hpp"
-#include "hw/signal_stop.hpp"
 #include "model/diagram_builder.hpp"
 #include "model/primitives/sources.hpp"
 #include "systems/oike2007/oike_system.hpp"
@@ -70,6 +67,7 @@
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
+#include "systems/runs/supervised_loop.hpp"
 #include "systems/summary.hpp"
 
 namespace saccade::systems {
@@ -91,6 +89,7 @@ class TrackingLog final : public hw::CycleObserver {
     double t, scene_t;
     std::array<double, 2> angle_l, angle_r, command_l, command_r, centre_l, centre_r, reliability, status, distance;
     std::array<double, 2> frame_age;
+    std::array<Eigen::Vector2d, 2> truth;  ///< the target's true pixel per camera (NaN: no world / behind)
     double weight, constrained, max_skew, stale, wake, exec;
   };
   TrackingLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
@@ -108,6 +107,9 @@ class TrackingLog final : public hw::CycleObserver {
         stale_(cams.state_index("stale_count")),
         progress_(period),
         world_(std::move(world)) {
+    if (world_) {
+      for (size_t i = 0; i < 2; ++i) truth_camera_[i] = world_->find(kSide[i]);
+    }
     rows_.reserve(capacity);
   }
 
@@ -141,6 +143,12 @@ class TrackingLog final : public hw::CycleObserver {
     // Age of the frame each camera handed this cycle: deadline minus the frame's stamp (the
     // instant it depicts), both on the loop clock.
     for (size_t i = 0; i < 2; ++i) row.frame_age[i] = hw::to_seconds(r.deadline) - cams.state_value(stamp_[i])[0];
+    for (size_t i = 0; i < 2; ++i) {
+      row.truth[i] = Eigen::Vector2d::Constant(std::nan(""));
+      if (truth_camera_[i]) {
+        if (const auto px = world_->true_target_pixel(*truth_camera_[i], row.scene_t)) row.truth[i] = *px;
+      }
+    }
     row.max_skew = cams.state_value(skew_)[0];
     row.stale = cams.state_value(stale_)[0];
     row.wake = 1e-9 * static_cast<double>((r.wake - r.deadline).count());
@@ -162,6 +170,7 @@ class TrackingLog final : public hw::CycleObserver {
   int stale_;
   LiveLoopProgress progress_;
   std::shared_ptr<const hw::sim::SimulatedWorld> world_;
+  std::array<const hw::sim::SimCamera*, 2> truth_camera_{nullptr, nullptr};
   std::vector<Row> rows_;
   std::atomic<double> reliability_l_{0.0}, reliability_r_{0.0}, weight_now_{0.0};
   std::atomic<bool> lost_{false};
@@ -213,18 +222,53 @@ class ExposureAngles final : public model::Block {
   }
 };
 
-/// Forwards each cycle to two observers (the in-memory log and the crash-safe run log).
-class ObserverPair final : public hw::CycleObserver {
+/// v_cam of eq. (14) at the frames' exposures. Eq. (14) adds the camera's rotation rate to the
+/// target's image velocity v_Robj (eq. 15), which the PID takes from the last two frames; on
+/// hardware those frames are `age` old (a camera delivers late), so the unit's rate *now* is
+/// not the rate those frames saw. While the unit accelerates the difference feeds back as a
+/// spurious target velocity, v_obj = v_true + a * age: positive feedback that a fast unit follows
+/// (measured: bench/oike_sim_hold.sh, docs/oike-hardware-run.md). This block gives the PID the
+/// camera's mean rate between the two frames' exposures instead, the same interval v_Robj is
+/// measured over: (angles_k - angles_{k-1}) / (stamp_k - stamp_{k-1}), with the exposure angles
+/// of ExposureAngles. A reused frame (same stamp) holds the previous value; before two frames
+/// exist it is the unit's measured rate. In simulation frames are not late and v_cam is the
+/// plant's rate at the frame instant.
+/// State x_d = [primed, pan_prev, tilt_prev, stamp_prev, v_pan, v_tilt].
+///
+/// | port   | dir | size | unit  |                                     |
+/// |--------|-----|------|-------|-------------------------------------|
+/// | angles | in  | 2    | rad   | angles at this frame's exposure     |
+/// | stamp  | in  | 1    | s     | this frame's stamp                  |
+/// | rate   | in  | 2    | rad/s | the unit's measured rate (fallback) |
+/// | v_cam  | out | 2    | rad/s | mean rate between the exposures     |
+class ExposureRate final : public model::Block {
  public:
-  ObserverPair(hw::CycleObserver* a, hw::CycleObserver* b) : a_(a), b_(b) {}
-  void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx, const std::vector<hw::LoopDevice*>& d) noexcept override {
-    a_->on_cycle(r, ctx, d);
-    b_->on_cycle(r, ctx, d);
+  explicit ExposureRate(double frame_period) : period_(frame_period) {
+    declare_input(model::PortSpec::vector("angles", 2, "rad"));
+    declare_input(model::PortSpec::vector("stamp", 1, "s"));
+    declare_input(model::PortSpec::vector("rate", 2, "rad/s"));
+    declare_output(model::PortSpec::vector("v_cam", 2, "rad/s"));
+    declare_discrete_state(6);
+  }
+  [[nodiscard]] std::optional<model::Period> period() const override { return model::Period{period_, 0.0}; }
+  void update(double, const model::BlockState& x, const model::InputPorts& u, Eigen::Ref<Eigen::VectorXd> xd_next) const override {
+    const Eigen::Vector2d v = rate(x.xd, u);
+    xd_next << 1.0, u[0][0], u[0][1], u[1][0], v[0], v[1];
+  }
+  void output(double, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override {
+    y[0] = rate(x.xd, u);
   }
 
  private:
-  hw::CycleObserver* a_;
-  hw::CycleObserver* b_;
+  // A new frame is one stamped later than the previous by more than this [s].
+  static constexpr double kNewFrame = 1e-6;
+  static Eigen::Vector2d rate(const Eigen::VectorXd& xd, const model::InputPorts& u) {
+    if (xd[0] == 0.0) return u[2];
+    const double dt = u[1][0] - xd[3];
+    if (!(dt > kNewFrame)) return xd.segment<2>(4);
+    return (u[0] - xd.segment<2>(1)) / dt;
+  }
+  double period_;
 };
 
 class Oike2007HardwareRun final : public HardwareRun {
@@ -319,7 +363,12 @@ class Oike2007HardwareRun final : public HardwareRun {
       b.export_input("now", exposure + ".now");
       b.export_input(side + "_time", exposure + ".stamp");
       for (const auto& to : p.angles) b.connect(exposure + ".angles", to);
-      for (const auto& to : p.rates) b.export_input("rate_" + side, to);
+      const std::string exposure_rate = "exposure_rate_" + side;
+      b.add<ExposureRate>(exposure_rate, 1.0 / system_.frame_rate);
+      b.connect(exposure + ".angles", exposure_rate + ".angles");
+      b.export_input(side + "_time", exposure_rate + ".stamp");
+      b.export_input("rate_" + side, exposure_rate + ".rate");
+      for (const auto& to : p.rates) b.connect(exposure_rate + ".v_cam", to);
       for (const auto& to : p.focal_length) b.connect("focal_length_" + side + ".y", to);
       b.export_output("rate_command_" + side, p.rate_command);
       b.export_output("centre_" + side, "tracker.centre_" + side);
@@ -335,23 +384,11 @@ class Oike2007HardwareRun final : public HardwareRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-    const auto& pan = safety_.axes[0].limits;
-    const auto& tilt = safety_.axes[1].limits;
-    const hw::PanTiltLimits host{pan.position_min, pan.position_max, tilt.position_min, tilt.position_max,
-                                 pan.velocity_max, tilt.velocity_max};
     std::array<std::unique_ptr<hw::PanTiltLoopDevice>, 2> units;
-    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], host);
+    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], host_limits(safety_));
     safety::HaltGuard halt_guard({units[0].get(), units[1].get()});
     hw::SteadyClock clock(hw::from_seconds(loop_.spin_margin));
-
-    // OpenCV serial with sim: cameras: the render threads are the parallelism (zhao2011_run.cpp).
-    struct OpenCvThreads {
-      int saved = cv::getNumThreads();
-      explicit OpenCvThreads(bool serial) {
-        if (serial) cv::setNumThreads(1);
-      }
-      ~OpenCvThreads() { cv::setNumThreads(saved); }
-    } opencv_threads(world_.has_value());
+    const SerialOpenCvScope opencv_threads(world_.has_value());
     std::shared_ptr<const hw::sim::SimulatedWorld> world;
     if (world_) {
       PlatformAngleMap platforms;
@@ -366,23 +403,11 @@ class Oike2007HardwareRun final : public HardwareRun {
     auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, camera_set_.cameras, clock, camera_set_.options, world);
 
     LoopClockDevice loop_clock("loop_clock", clock);  // read after the cameras and the units
-    hw::FixedRateLoop loop(diagram, {cams.get(), units[0].get(), units[1].get(), &loop_clock}, clock, loop_);
-    auto owned = std::make_unique<safety::SafetySupervisor>(safety_);
-    safety::SafetySupervisor& supervisor = *owned;
-    loop.add_filter(std::move(owned));
-    hw::SignalStop signals;
-    loop.set_stop_flag(&hw::SignalStop::flag());
-    try {
-      loop.configure();
-      loop.activate();
-    } catch (const std::exception& e) {
-      throw std::runtime_error(fmt::format("oike2007: cannot start: {} (nothing was moved)", e.what()));
-    }
-    TrackingLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, *diagram, *cams, *units[0], loop.period(),
-                    world);
-    hw::runlog::LoopRunLog run_log((out / "run.log").string(), *diagram);
-    ObserverPair observers(&log, &run_log);
-    loop.set_observer(&observers);
+    SupervisedLoop supervised(diagram, {cams.get(), units[0].get(), units[1].get(), &loop_clock}, clock, loop_, safety_);
+    const safety::SafetySupervisor& supervisor = supervised.supervisor();
+    TrackingLog log(static_cast<size_t>(std::llround(seconds / loop_.period)) + 2, *diagram, *cams, *units[0],
+                    supervised.loop().period(), world);
+    supervised.start("oike2007: cannot start", out);
     RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       return log.progress().status_text(seconds) +
              fmt::format(" | {} R_l {:.2f} R_r {:.2f} w {:.2f} | {}", log.lost() ? "LOST    " : "tracking",
@@ -393,13 +418,11 @@ class Oike2007HardwareRun final : public HardwareRun {
     // units were pointed and the boxes derived, however long the drivers and the cameras' first
     // renders took to start.
     if (world) world->set_epoch(clock.now());
-    const hw::LoopResult result = loop.run_for(seconds);
+    const hw::LoopResult result = supervised.run_for(seconds, log);
     status.stop();
 
     write_log_csv(out, log);
-    hw::write_loop_stats_json(loop.stats(), (out / "loop_stats.json").string());
-    fmt::print("{}\n", hw::format_loop_stats(loop.stats()));
-    const hw::camera::FrameSet& set = cams->frame_set();
+    supervised.write_loop_stats(out);
     long long tracked = 0;
     for (const auto& r : log.rows()) tracked += (r.status[0] == 0.0 && r.status[1] == 0.0) ? 1 : 0;
 
@@ -407,9 +430,7 @@ class Oike2007HardwareRun final : public HardwareRun {
     summary.title = "Oike et al. 2007 binocular K-means tracking in the fixed-rate loop";
     summary.figures["method"] = static_cast<int>(method_);
     summary.figures["pan_tilt"] = {{"left", pan_tilt_[0]}, {"right", pan_tilt_[1]}};
-    nlohmann::json cam_uris;
-    for (const auto& c : camera_set_.cameras) cam_uris[c.name] = c.uri;
-    summary.figures["cameras"] = cam_uris;
+    summary.figures["cameras"] = camera_uri_figures(camera_set_);
     summary.figures["initial_boxes"] = {{"left", {boxes_[0].x, boxes_[0].y, boxes_[0].width, boxes_[0].height}},
                                         {"right", {boxes_[1].x, boxes_[1].y, boxes_[1].width, boxes_[1].height}}};
     summary.figures["focal_length_m"] = system_.zoom.initial_focal_length;
@@ -417,49 +438,70 @@ class Oike2007HardwareRun final : public HardwareRun {
     summary.figures["stop_message"] = result.message;
     summary.figures["cycles"] = static_cast<long long>(log.rows().size());
     summary.figures["cycles_both_tracking"] = tracked;
-    summary.figures["run_log_records"] = run_log.records();
-    summary.figures["camera_set"] = {{"reads", set.cycles()},
-                                     {"reads_with_stale_frames", set.stale_cycles()},
-                                     {"worst_skew_s", hw::to_seconds(set.worst_skew())}};
-    const safety::SafetyCounters& c = supervisor.counters();
-    summary.figures["supervisor"] = {{"state", std::string(safety::to_string(supervisor.state()))},
-                                     {"fault", std::string(supervisor.fault_message())},
-                                     {"velocity_clamps", c.velocity_clamps},
-                                     {"acceleration_clamps", c.acceleration_clamps},
-                                     {"braking_limited", c.braking_limited},
-                                     {"stale_cycles", c.stale_cycles},
-                                     {"trips", c.trips}};
+    summary.figures["run_log_records"] = supervised.run_log_records();
+    summary.figures["camera_set"] = camera_set_figures(cams->frame_set());
+    summary.figures["supervisor"] = supervised.supervisor_figures();
+    if (world) summary.figures["ground_truth"] = ground_truth_figures(log, seconds);
     summary.notes.push_back("log.csv: both units' measured angles and supervised rate commands, both trackers' centres, "
                             "reliabilities (eq. 10), the weight w (eq. 13) and constrained camera, the stereo distance, "
                             "the camera set's skew and stale count and the loop timing per cycle; scene_time is the "
-                            "simulated world's time at the cycle's deadline (NaN without a world).");
+                            "simulated world's time at the cycle's deadline and truth_* the target's true pixel in each "
+                            "image then (the world's target through the units' true angles; NaN without a world).");
     summary.notes.push_back("Zoom and focus are held at the config's initial focal length: the FV-PTZ zoom/focus motors "
                             "have no driver in hw/.");
     write_summary(summary, out);
-    if (supervisor.faulted()) {
-      fmt::print(stderr, "SAFETY FAULT (latched): {}\n  The units were halted; fix the cause before the next run.\n",
-                 supervisor.fault_message());
-    }
-    if (result.safe_stop()) {
-      throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason),
-                                           result.t, result.device, result.message));
-    }
+    supervised.finish(result);
   }
 
  private:
+  // Against a simulated world, how well the run kept the target (the simulation's measures):
+  // the fraction of cycles with the target's true centre inside each image and inside the
+  // central third of both (as central_third_fraction in oike_experiments.cpp), and held_s, the
+  // scene time of the first cycle at which it was outside either image (the run's length if
+  // never).
+  [[nodiscard]] nlohmann::json ground_truth_figures(const TrackingLog& log, double seconds) const {
+    const double W = system_.camera.width, H = system_.camera.height;
+    auto inside = [](const Eigen::Vector2d& p, double u0, double u1, double v0, double v1) {
+      return p.x() >= u0 && p.x() < u1 && p.y() >= v0 && p.y() < v1;  // false for NaN
+    };
+    long long in_left = 0, in_right = 0, in_both = 0, central = 0;
+    double held = seconds;
+    bool lost = false;
+    for (const auto& r : log.rows()) {
+      // Pixel centres at integers: the image spans [-0.5, W - 0.5).
+      const bool l = inside(r.truth[0], -0.5, W - 0.5, -0.5, H - 0.5), rr = inside(r.truth[1], -0.5, W - 0.5, -0.5, H - 0.5);
+      in_left += l;
+      in_right += rr;
+      in_both += l && rr;
+      central += inside(r.truth[0], W / 3 - 0.5, 2 * W / 3 - 0.5, H / 3 - 0.5, 2 * H / 3 - 0.5) &&
+                 inside(r.truth[1], W / 3 - 0.5, 2 * W / 3 - 0.5, H / 3 - 0.5, 2 * H / 3 - 0.5);
+      if (!lost && !(l && rr)) {
+        lost = true;
+        held = r.scene_t;
+      }
+    }
+    const double n = std::max<double>(1.0, static_cast<double>(log.rows().size()));
+    return {{"in_view_fraction", {{"left", in_left / n}, {"right", in_right / n}, {"both", in_both / n}}},
+            {"central_third_fraction", central / n},
+            {"held_s", held},
+            {"kept_in_view", !lost}};
+  }
+
   static void write_log_csv(const std::filesystem::path& out, const TrackingLog& log) {
     std::string csv =
         "t,scene_time,angle_left_pan,angle_left_tilt,angle_right_pan,angle_right_tilt,command_left_pan,command_left_tilt,"
         "command_right_pan,command_right_tilt,centre_left_u,centre_left_v,centre_right_u,centre_right_v,reliability_left,"
         "reliability_right,weight,constrained,status_left,status_right,distance_left,distance_right,frame_age_left_s,"
-        "frame_age_right_s,max_skew_s,stale_cameras,wake_latency_s,execution_s\n";
+        "frame_age_right_s,max_skew_s,stale_cameras,wake_latency_s,execution_s,truth_left_u,truth_left_v,truth_right_u,"
+        "truth_right_v\n";
     for (const auto& r : log.rows()) {
       csv += fmt::format("{:.6f},{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},"
-                         "{:.4f},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3e},{},{:.3e},{:.3e}\n",
+                         "{:.4f},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3e},{},{:.3e},{:.3e},{:.3f},{:.3f},{:.3f},{:.3f}\n",
                          r.t, r.scene_t, r.angle_l[0], r.angle_l[1], r.angle_r[0], r.angle_r[1], r.command_l[0], r.command_l[1],
                          r.command_r[0], r.command_r[1], r.centre_l[0], r.centre_l[1], r.centre_r[0], r.centre_r[1],
                          r.reliability[0], r.reliability[1], r.weight, r.constrained, r.status[0], r.status[1], r.distance[0],
-                         r.distance[1], r.frame_age[0], r.frame_age[1], r.max_skew, r.stale, r.wake, r.exec);
+                         r.distance[1], r.frame_age[0], r.frame_age[1], r.max_skew, r.stale, r.wake, r.exec, r.truth[0].x(),
+                         r.truth[0].y(), r.truth[1].x(), r.truth[1].y());
     }
     write_file_atomically(out / "log.csv", csv);
   }

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# How long Oike et al.'s binocular tracker keeps the pendulum in both images when it runs in
+# the fixed-rate loop against simulated devices (configs/hw/oike2007_sim.yaml: two sim: cameras,
+# two devsim+ptu units through the real PTU driver). Each run is a wall-clock run, so runs
+# differ; this repeats it and prints, per run, the run's own ground truth from summary.json
+# (`ground_truth`: the world's target projected through the units' true angles): held_s (scene
+# time until the target's centre first left either image), the fraction of cycles with it in
+# both images and in the central third of both, and the cycles that reused a frame. Run by
+# hand, not in ctest:
+#
+#   bench/oike_sim_hold.sh [BUILD_DIR] [RUNS] [SECONDS] [RENDER]   defaults: build 6 5 cheap
+#
+# RENDER=cheap runs the config on a copy of configs/oike2007/pendulum.yaml rendered without
+# motion blur and defocus (as the ctest smoke run does: two full renders per frame period do
+# not keep up on a 2-core machine); RENDER=paper uses the paper config's render settings.
+# Extra `key=value` URI settings for both units can be given in SACCADE_PTU_QUERY (default
+# "accel=10", the shipped config's; "" runs the PTU at its factory acceleration).
+set -euo pipefail
+
+build=${1:-build}
+runs=${2:-6}
+seconds=${3:-5}
+render=${4:-cheap}
+query=${SACCADE_PTU_QUERY-accel=10}
+root=$(cd "$(dirname "$0")/.." && pwd)
+saccade="$build/apps/saccade"
+[[ -x "$saccade" ]] || saccade="$build/saccade"
+[[ -x "$saccade" ]] || { echo "oike_sim_hold: no saccade binary under $build" >&2; exit 1; }
+command -v python3 >/dev/null || { echo "oike_sim_hold: python3 needed to read summary.json" >&2; exit 1; }
+out=$(mktemp -d /tmp/saccade_oike_sim_hold.XXXXXX)
+
+world="$root/configs/oike2007/pendulum.yaml"
+if [[ "$render" == cheap ]]; then
+  python3 - "$world" "$out/pendulum.yaml" <<'PY'
+import sys
+text = open(sys.argv[1]).read()
+old = "render:\n  max_subsamples: 8\n  subsample_pixels: 2.0\n"
+if old not in text:
+    sys.exit("oike_sim_hold: the render section of pendulum.yaml changed; update this script")
+open(sys.argv[2], "w").write(text.replace(old, "render:\n  max_subsamples: 1\n  motion_blur: false\n  defocus: false\n"))
+PY
+  world="$out/pendulum.yaml"
+elif [[ "$render" != paper ]]; then
+  echo "oike_sim_hold: RENDER must be cheap or paper" >&2; exit 2
+fi
+python3 - "$root/configs/hw/oike2007_sim.yaml" "$out/run.yaml" "$world" "$query" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+text = text.replace("../oike2007/pendulum.yaml", sys.argv[3])
+text = re.sub(r'"devsim\+ptu:[^"]*"', '"devsim+ptu:' + ("?" + sys.argv[4] if sys.argv[4] else "") + '"', text)
+text = text.replace("status_line: true", "status_line: false")
+open(sys.argv[2], "w").write(text)
+PY
+
+echo "oike_sim_hold: $runs runs of $seconds s, render $render, PTU query '${query}' ($(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg))"
+printf '%4s %9s %9s %9s %9s %9s %s\n' run held_s in_view central stale cycles stop
+held_all=0
+for k in $(seq 1 "$runs"); do
+  dir="$out/run$k"
+  mkdir -p "$dir"
+  "$saccade" run "$out/run.yaml" --duration "$seconds" --out "$dir" >"$dir/stdout" 2>&1 || true
+  if [[ ! -f "$dir/summary.json" ]]; then
+    echo "oike_sim_hold: run $k wrote no summary.json (see $dir/stdout)" >&2
+    continue
+  fi
+  python3 - "$dir/summary.json" "$k" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+g = s["ground_truth"]
+print(f'{sys.argv[2]:>4} {g["held_s"]:9.2f} {g["in_view_fraction"]["both"]:9.3f} {g["central_third_fraction"]:9.3f} '
+      f'{s["camera_set"]["reads_with_stale_frames"]:9d} {s["cycles"]:9d} {s["stop_reason"]}')
+PY
+  if python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))["ground_truth"]["kept_in_view"] else 1)' "$dir/summary.json"; then
+    held_all=$((held_all + 1))
+  fi
+done
+echo "oike_sim_hold: $held_all of $runs runs kept the target in both images for all $seconds s (outputs in $out)"
