@@ -49,6 +49,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "estimation/exposure_state.hpp"
 #include "hw/camera/camera_set_device.hpp"
 #include "hw/camera/camera_uri.hpp"
 #include "hw/clock.hpp"
@@ -194,83 +195,6 @@ class LoopClockDevice final : public hw::LoopDevice {
   int now_ = 0;
 };
 
-/// The unit's angles at the frame's exposure, which the tracker needs (stereo_tracker_block.hpp:
-/// "pan, tilt at the exposure"): the frame handed this cycle was stamped age = now - stamp
-/// before the unit was read (a camera delivers late, a set reuses a frame), and over that age
-/// the unit moved at its measured rate, so angles = angle - rate * max(age, 0) (first order).
-/// In simulation the render block sees the plant's angles at the frame instant and needs none.
-///
-/// | port   | dir | size | unit  |                                     |
-/// |--------|-----|------|-------|-------------------------------------|
-/// | angle  | in  | 2    | rad   | unit angles at this cycle's read    |
-/// | rate   | in  | 2    | rad/s | unit rates                          |
-/// | now    | in  | 1    | s     | loop clock at the read              |
-/// | stamp  | in  | 1    | s     | the frame's stamp (same clock)      |
-/// | angles | out | 2    | rad   | angles at the exposure              |
-class ExposureAngles final : public model::Block {
- public:
-  ExposureAngles() {
-    declare_input(model::PortSpec::vector("angle", 2, "rad"));
-    declare_input(model::PortSpec::vector("rate", 2, "rad/s"));
-    declare_input(model::PortSpec::vector("now", 1, "s"));
-    declare_input(model::PortSpec::vector("stamp", 1, "s"));
-    declare_output(model::PortSpec::vector("angles", 2, "rad"));
-  }
-  void output(double, const model::BlockState&, const model::InputPorts& u, model::OutputPorts& y) const override {
-    const double age = std::max(0.0, u[2][0] - u[3][0]);
-    y[0] = u[0] - age * u[1];
-  }
-};
-
-/// v_cam of eq. (14) at the frames' exposures. Eq. (14) adds the camera's rotation rate to the
-/// target's image velocity v_Robj (eq. 15), which the PID takes from the last two frames; on
-/// hardware those frames are `age` old (a camera delivers late), so the unit's rate *now* is
-/// not the rate those frames saw. While the unit accelerates the difference feeds back as a
-/// spurious target velocity, v_obj = v_true + a * age: positive feedback that a fast unit follows
-/// (measured: bench/oike_sim_hold.sh, docs/oike-hardware-run.md). This block gives the PID the
-/// camera's mean rate between the two frames' exposures instead, the same interval v_Robj is
-/// measured over: (angles_k - angles_{k-1}) / (stamp_k - stamp_{k-1}), with the exposure angles
-/// of ExposureAngles. A reused frame (same stamp) holds the previous value; before two frames
-/// exist it is the unit's measured rate. In simulation frames are not late and v_cam is the
-/// plant's rate at the frame instant.
-/// State x_d = [primed, pan_prev, tilt_prev, stamp_prev, v_pan, v_tilt].
-///
-/// | port   | dir | size | unit  |                                     |
-/// |--------|-----|------|-------|-------------------------------------|
-/// | angles | in  | 2    | rad   | angles at this frame's exposure     |
-/// | stamp  | in  | 1    | s     | this frame's stamp                  |
-/// | rate   | in  | 2    | rad/s | the unit's measured rate (fallback) |
-/// | v_cam  | out | 2    | rad/s | mean rate between the exposures     |
-class ExposureRate final : public model::Block {
- public:
-  explicit ExposureRate(double frame_period) : period_(frame_period) {
-    declare_input(model::PortSpec::vector("angles", 2, "rad"));
-    declare_input(model::PortSpec::vector("stamp", 1, "s"));
-    declare_input(model::PortSpec::vector("rate", 2, "rad/s"));
-    declare_output(model::PortSpec::vector("v_cam", 2, "rad/s"));
-    declare_discrete_state(6);
-  }
-  [[nodiscard]] std::optional<model::Period> period() const override { return model::Period{period_, 0.0}; }
-  void update(double, const model::BlockState& x, const model::InputPorts& u, Eigen::Ref<Eigen::VectorXd> xd_next) const override {
-    const Eigen::Vector2d v = rate(x.xd, u);
-    xd_next << 1.0, u[0][0], u[0][1], u[1][0], v[0], v[1];
-  }
-  void output(double, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override {
-    y[0] = rate(x.xd, u);
-  }
-
- private:
-  // A new frame is one stamped later than the previous by more than this [s].
-  static constexpr double kNewFrame = 1e-6;
-  static Eigen::Vector2d rate(const Eigen::VectorXd& xd, const model::InputPorts& u) {
-    if (xd[0] == 0.0) return u[2];
-    const double dt = u[1][0] - xd[3];
-    if (!(dt > kNewFrame)) return xd.segment<2>(4);
-    return (u[0] - xd.segment<2>(1)) / dt;
-  }
-  double period_;
-};
-
 class Oike2007HardwareRun final : public HardwareRun {
  public:
   explicit Oike2007HardwareRun(const ConfigNode& root)
@@ -357,14 +281,14 @@ class Oike2007HardwareRun final : public HardwareRun {
       const auto& p = ctl.cameras[i];
       b.export_input(side, p.frame);
       const std::string exposure = "exposure_angles_" + side;
-      b.add<ExposureAngles>(exposure);
+      b.add<estimation::ExposureAngles>(exposure);
       b.export_input("angle_" + side, exposure + ".angle");
       b.export_input("rate_" + side, exposure + ".rate");
       b.export_input("now", exposure + ".now");
       b.export_input(side + "_time", exposure + ".stamp");
       for (const auto& to : p.angles) b.connect(exposure + ".angles", to);
       const std::string exposure_rate = "exposure_rate_" + side;
-      b.add<ExposureRate>(exposure_rate, 1.0 / system_.frame_rate);
+      b.add<estimation::ExposureRate>(exposure_rate, 1.0 / system_.frame_rate);
       b.connect(exposure + ".angles", exposure_rate + ".angles");
       b.export_input(side + "_time", exposure_rate + ".stamp");
       b.export_input("rate_" + side, exposure_rate + ".rate");
