@@ -47,6 +47,12 @@ ExposureRate::ExposureRate(double frame_period) : period_(frame_period) {
 
 void ExposureRate::update(double, const model::BlockState& x, const model::InputPorts& u,
                           Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  // A reused frame changes nothing: the reference stays the last distinct frame (its exposure
+  // angles, recomputed from a later read, would only add the read-rate error back).
+  if (x.xd[0] != 0.0 && !(u[1][0] - x.xd[3] > kNewFrame)) {
+    xd_next = x.xd;
+    return;
+  }
   const Eigen::Vector2d v = mean_rate(x.xd, u);
   xd_next << 1.0, u[0][0], u[0][1], u[1][0], v[0], v[1];
 }

@@ -36,8 +36,9 @@ class ExposureAngles final : public model::Block {
 };
 
 /// Sampled at the frame period. A frame whose stamp is not later than the previous one's by
-/// more than 1 us (a reused frame) holds the previous value; before two frames exist the
-/// output is the measured rate. State x_d = [primed, pan_prev, tilt_prev, stamp_prev, v_pan, v_tilt].
+/// more than 1 us (a reused frame) holds the previous value and leaves the state alone, so
+/// the next distinct frame is measured against the last distinct one; before two frames
+/// exist the output is the measured rate. State x_d = [primed, pan_prev, tilt_prev, stamp_prev, v_pan, v_tilt].
 ///
 /// | port   | dir | size | unit  |                                     |
 /// |--------|-----|------|-------|-------------------------------------|

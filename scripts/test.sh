@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's test command: install what is missing, build (warnings are errors) and run the
-# whole GoogleTest suite with ctest; then, when the 90-minute CI budget leaves time for it, the
+# whole GoogleTest suite with ctest; then, when the time budget leaves room for it (below), the
 # same suite under AddressSanitizer + UndefinedBehaviorSanitizer in a second build.
 #
 # The sanitizer pass reports, the Release suite gates: its ctest output goes to
@@ -16,13 +16,17 @@ jobs=$(nproc)
 BUILD_DIR=build BUILD_TYPE=Release CMAKE_ARGS="-DSACCADE_WERROR=ON" bash scripts/setup.sh
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 900
 
-# A sanitizer build plus suite takes about 1.5 x the Release pass; run it only with margin.
-budget=${SACCADE_TIME_BUDGET_S:-5400}
+# The whole command should stay within SACCADE_TIME_BUDGET_S (default an hour on CI's 2 cores;
+# CI's hard limit is 90 minutes). The sanitizer stage (an instrumented build with debug info,
+# then the suite 2-5x slower) costs about 2.5 x the Release pass: measured 2026-12-19 on a
+# 2-core VM, Release pass (apt + build + suite) 25 min, sanitizer build 52 min + suite 6 min. So it
+# runs only when the Release pass took at most 1 / 3.5 of the budget.
+budget=${SACCADE_TIME_BUDGET_S:-3600}
 if [ "${SACCADE_SKIP_SANITIZERS:-0}" = "1" ]; then
   exit 0
 fi
-if [ $((SECONDS * 5 / 2)) -gt "$budget" ]; then
-  echo "saccade test: sanitizer pass skipped: the Release pass took ${SECONDS} s of a ${budget} s budget"
+if [ $((SECONDS * 7 / 2)) -gt "$budget" ]; then
+  echo "saccade test: sanitizer pass skipped: the Release pass took ${SECONDS} s; with the sanitizer stage (~2.5x that) the command would exceed its ${budget} s budget (SACCADE_TIME_BUDGET_S)"
   exit 0
 fi
 BUILD_DIR=build-sanitize BUILD_TYPE=RelWithDebInfo \
