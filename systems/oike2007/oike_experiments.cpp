@@ -205,17 +205,22 @@ std::vector<double> optical_axis_plane_error(const OikeSystemConfig& c, const Oi
   return e;
 }
 
+bool in_image(const OikeSystemConfig& c, const Eigen::Vector2d& p) {
+  const double W = c.camera.width, H = c.camera.height;
+  return p.x() >= -0.5 && p.x() < W - 0.5 && p.y() >= -0.5 && p.y() < H - 0.5;
+}
+
+bool in_central_third(const OikeSystemConfig& c, const Eigen::Vector2d& p) {
+  const double W = c.camera.width, H = c.camera.height;
+  return p.x() >= W / 3 - 0.5 && p.x() < 2 * W / 3 - 0.5 && p.y() >= H / 3 - 0.5 && p.y() < 2 * H / 3 - 0.5;
+}
+
 double central_third_fraction(const OikeSystemConfig& c, const OikeRun& run) {
   if (run.truth_px.empty()) return 0.0;
   int inside = 0;
-  const double W = c.camera.width, H = c.camera.height;
   for (const auto& t : run.truth_px) {
     bool ok = true;
-    for (const auto& p : t) {
-      // Pixel centres at integers: the image spans [-0.5, W - 0.5); its central third is
-      // [W/3 - 0.5, 2W/3 - 0.5).
-      ok = ok && p.x() >= W / 3 - 0.5 && p.x() < 2 * W / 3 - 0.5 && p.y() >= H / 3 - 0.5 && p.y() < 2 * H / 3 - 0.5;
-    }
+    for (const auto& p : t) ok = ok && in_central_third(c, p);
     inside += ok;
   }
   return static_cast<double>(inside) / static_cast<double>(run.truth_px.size());

@@ -36,6 +36,11 @@ struct OikeRun {
 /// Table 1's error per frame: signed angle between the epipolar-plane normals of the two cameras'
 /// optical axes [rad] (estimation::kmeans::epipolar_plane_normal_angle).
 [[nodiscard]] std::vector<double> optical_axis_plane_error(const OikeSystemConfig& config, const OikeRun& run);
+/// Whether pixel p lies in the camera's image, and in its central third. Pixel centres are at
+/// integers, so the image spans [-0.5, W - 0.5) and its central third [W/3 - 0.5, 2W/3 - 0.5)
+/// (the same in v); NaN is outside both.
+[[nodiscard]] bool in_image(const OikeSystemConfig& config, const Eigen::Vector2d& p);
+[[nodiscard]] bool in_central_third(const OikeSystemConfig& config, const Eigen::Vector2d& p);
 /// Fraction of frames in which the true target centre lies in the central third of both images.
 [[nodiscard]] double central_third_fraction(const OikeSystemConfig& config, const OikeRun& run);
 

@@ -61,6 +61,7 @@
 #include "hw/safety/safety_supervisor.hpp"
 #include "model/diagram_builder.hpp"
 #include "model/primitives/sources.hpp"
+#include "systems/oike2007/oike_experiments.hpp"
 #include "systems/oike2007/oike_system.hpp"
 #include "systems/runs/camera_set_config.hpp"
 #include "systems/runs/hardware_run.hpp"
@@ -380,25 +381,19 @@ class Oike2007HardwareRun final : public HardwareRun {
  private:
   // Against a simulated world, how well the run kept the target (the simulation's measures):
   // the fraction of cycles with the target's true centre inside each image and inside the
-  // central third of both (as central_third_fraction in oike_experiments.cpp), and held_s, the
+  // central third of both (oike::in_image, in_central_third: the simulation's rule), and held_s, the
   // scene time of the first cycle at which it was outside either image (the run's length if
   // never).
   [[nodiscard]] nlohmann::json ground_truth_figures(const TrackingLog& log, double seconds) const {
-    const double W = system_.camera.width, H = system_.camera.height;
-    auto inside = [](const Eigen::Vector2d& p, double u0, double u1, double v0, double v1) {
-      return p.x() >= u0 && p.x() < u1 && p.y() >= v0 && p.y() < v1;  // false for NaN
-    };
     long long in_left = 0, in_right = 0, in_both = 0, central = 0;
     double held = seconds;
     bool lost = false;
     for (const auto& r : log.rows()) {
-      // Pixel centres at integers: the image spans [-0.5, W - 0.5).
-      const bool l = inside(r.truth[0], -0.5, W - 0.5, -0.5, H - 0.5), rr = inside(r.truth[1], -0.5, W - 0.5, -0.5, H - 0.5);
+      const bool l = oike::in_image(system_, r.truth[0]), rr = oike::in_image(system_, r.truth[1]);
       in_left += l;
       in_right += rr;
       in_both += l && rr;
-      central += inside(r.truth[0], W / 3 - 0.5, 2 * W / 3 - 0.5, H / 3 - 0.5, 2 * H / 3 - 0.5) &&
-                 inside(r.truth[1], W / 3 - 0.5, 2 * W / 3 - 0.5, H / 3 - 0.5, 2 * H / 3 - 0.5);
+      central += oike::in_central_third(system_, r.truth[0]) && oike::in_central_third(system_, r.truth[1]);
       if (!lost && !(l && rr)) {
         lost = true;
         held = r.scene_t;

@@ -104,8 +104,7 @@ TEST(ExposureRate, AcceleratingUnitThroughLateFrames) {
     if (k == 0) {
       EXPECT_NEAR(v[0], a * now, 1e-12);  // the measured rate until two frames exist
     } else {
-      EXPECT_NEAR(v[0], a * (stamp - 0.5 * T), 1e-9) << k;
-      EXPECT_NEAR(v[0] - a * now, -a * (age + 0.5 * T), 1e-9) << "the read rate is a (age + T/2) ahead";
+      EXPECT_NEAR(v[0], a * (stamp - 0.5 * T), 1e-9) << k;  // the read rate a now is a (age + T/2) ahead
     }
   }
 }

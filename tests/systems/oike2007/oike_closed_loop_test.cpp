@@ -5,10 +5,28 @@
 // the control loop are the same; the target covers a quarter of the pixels.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "systems/oike2007/oike_experiments.hpp"
 
 namespace saccade::systems::oike2007 {
 namespace {
+
+// The image and its central third for 640 x 480, by hand: pixel centres at integers, so the
+// image is [-0.5, 639.5) x [-0.5, 479.5) and the central third [212.83, 426.17) x [159.5, 319.5).
+TEST(OikeClosedLoop, ImageAndCentralThirdBoundaries) {
+  OikeSystemConfig c;
+  c.camera.width = 640;
+  c.camera.height = 480;
+  EXPECT_TRUE(in_image(c, {-0.5, -0.5}));
+  EXPECT_FALSE(in_image(c, {639.5, 100.0}));
+  EXPECT_FALSE(in_image(c, {100.0, -0.51}));
+  EXPECT_TRUE(in_central_third(c, {212.84, 159.5}));
+  EXPECT_FALSE(in_central_third(c, {212.82, 200.0}));
+  EXPECT_FALSE(in_central_third(c, {300.0, 319.5}));
+  EXPECT_FALSE(in_image(c, {std::nan(""), 100.0}));
+  EXPECT_FALSE(in_central_third(c, {std::nan(""), 200.0}));
+}
 
 TEST(OikeClosedLoop, Method3KeepsPendulumInCentralThirdFor120Frames) {
   auto doc = model::config::ConfigDocument::load_file(std::string(SACCADE_SOURCE_DIR) + "/configs/oike2007/pendulum.yaml");
