@@ -96,6 +96,20 @@ TEST(PtuDevice, RejectedAccelerationFailsStartUpNamingIt) {
   EXPECT_NE(f.dev->state(), DeviceState::kInactive);
 }
 
+TEST(PtuDevice, AccelerationReadBackThatDiffersFailsStartUp) {
+  // A unit that accepts PA/TA but reports another value (e.g. clamped to its own maximum).
+  auto s = startup_script();
+  s.pop_back();
+  s.push_back(ScriptStep::text("PA11141 TA11141 ", "*\r*\r"));
+  s.push_back(ScriptStep::text("PA ", "* 8000\r"));
+  s.push_back(ScriptStep::text("TA ", "* 11141\r"));
+  Fixture f(std::move(s), 10.0);
+  const Status st = f.dev->configure();
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message.find("reports acceleration PA 8000 TA 11141 positions/s^2 after PA11141 TA11141"), std::string::npos)
+      << st.message;
+}
+
 TEST(PtuDevice, NegativeOrNonFiniteAccelerationIsRefusedAtConstruction) {
   for (double a : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
     PtuConfig c;
