@@ -50,6 +50,9 @@ class CommandFilter {
   /// Checks (and may modify) the commands at nominal instant t, dt after the previous
   /// executed cycle (dt = 0 on the first). Real-time: no allocation, no exceptions.
   virtual GuardTrip check(double t, double dt) noexcept = 0;
+  /// Told before check() when the loop skipped periods since the previous executed cycle (an
+  /// overrun): that cycle's commands may have reached their devices late. Real-time.
+  virtual void on_skipped_periods() noexcept {}
 };
 
 /// Limits on one device signal; unset limits are not checked.

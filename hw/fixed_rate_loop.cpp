@@ -388,7 +388,9 @@ LoopResult FixedRateLoop::run_slots(long long max_slots, bool resuming) {
 
     for (const CommandCopy& c : command_copies_) c.device->command_value(c.command) = ctx_->output(c.output).vector;
     const double dt = previous_slot >= 0 ? t - previous_t : 0.0;
+    const bool skipped = previous_slot >= 0 && k - previous_slot > 1;
     for (auto& f : filters_) {
+      if (skipped) f->on_skipped_periods();
       const GuardTrip trip = f->check(t, dt);
       if (trip.tripped) {
         fault = {StopReason::kGuard, trip.message, nullptr, trip.element, trip.value};

@@ -41,6 +41,9 @@ class NewestFrameBuffer {
     front_ = prev & kIndex;
     return true;
   }
+  /// Drops a published frame not taken yet (between streams, when neither side runs: a restart
+  /// must not hand out a frame from before its stop).
+  void discard_unread() { middle_.fetch_and(kIndex, std::memory_order_acq_rel); }
   /// Consumer: the frame last taken.
   [[nodiscard]] const Frame& front() const { return slots_[front_]; }
 

@@ -240,6 +240,10 @@ bool SafetySupervisor::stalled(Bound& b, double t) noexcept {
   return b.stall.update(config_.stall, t, p, commanded);
 }
 
+void SafetySupervisor::on_skipped_periods() noexcept {
+  for (Bound& b : bound_) b.stall.reset();
+}
+
 GuardTrip SafetySupervisor::trip(std::string_view message, int element, double value) noexcept {
   fault_size_ = std::min(message.size(), kMessageSize);
   std::memcpy(fault_text_.data(), message.data(), fault_size_);

@@ -33,7 +33,10 @@
 //
 // Stalled axis (both kinds; hw/safety/stall_rule.hpp, off with stall.time = 0): an axis
 // commanded to move for stall.time that moved less than stall.tolerance() trips ("axis 'pan'
-// stalled ..."): a unit that answers but does not move.
+// stalled ..."): a unit that answers but does not move. A loop overrun (skipped periods)
+// restarts the window: the command of the cycle before it may have reached the unit only just
+// now, so a loaded machine is not taken for a stalled axis; the rule then needs stall.time of
+// cycles on time.
 //
 // A fault found outside the supervisor (a device's kDeactivate, e.g. a tripped servo bus
 // watchdog) is latched here too by latch() (SupervisedLoop does it after a safe stop), so
@@ -153,6 +156,9 @@ class SafetySupervisor final : public CommandFilter {
   /// Forgets history (not the latched fault).
   void reset() noexcept override;
   GuardTrip check(double t, double dt) noexcept override;
+  /// An overrun: every axis's stalled-axis window restarts (a late loop delivered its commands
+  /// late, so the time since the window began is not time the unit was commanded).
+  void on_skipped_periods() noexcept override;
 
   /// Rules the loop's CommandGuard needs so a non-finite supervised position is a safe stop
   /// (no limits: finiteness only). Append them to LoopConfig::guard.

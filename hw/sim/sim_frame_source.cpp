@@ -63,18 +63,47 @@ Status SimFrameSource::on_activate() {
   rendered_ = 0;
   last_sequence_ = -1;
   failed_ = false;
-  running_ = true;
-  thread_ = std::thread([this] { render_loop(); });
+  frames_.discard_unread();  // the thread is parked: a frame of the last activation goes
+  {
+    const std::lock_guard lock(control_mutex_);
+    ++generation_;
+    parked_ = false;
+    const std::lock_guard rendered_lock(rendered_mutex_);
+    running_ = true;
+  }
+  control_cv_.notify_all();
+  if (!thread_.joinable()) thread_ = std::thread([this] { worker(); });
   return Status::success();
 }
 
-void SimFrameSource::render_loop() {
+// One thread for the source's lifetime: it renders while the source is active and parks in
+// between, so a restart after a safe stop (deactivate, activate) reuses the thread and the
+// renderer's per-thread buffers instead of freeing them and allocating them again (which, over
+// the soak's restarts, fragmented the heap: docs/soak.md).
+void SimFrameSource::worker() {
   // Lowering one's own priority is always permitted; a failure only leaves it unchanged.
   const auto tid = static_cast<id_t>(::gettid());
   errno = 0;
   const int nice = ::getpriority(PRIO_PROCESS, tid);
   if (errno == 0) (void)::setpriority(PRIO_PROCESS, tid, std::min(nice + kRenderNice, 19));
-  // The block's inputs: angles and rates at the render instant. Allocated once, here.
+  std::uint64_t served = 0;
+  for (;;) {
+    {
+      std::unique_lock lock(control_mutex_);
+      parked_ = true;
+      control_cv_.notify_all();
+      control_cv_.wait(lock, [&] { return exit_ || generation_ != served; });
+      if (exit_) return;
+      served = generation_;
+      parked_ = false;
+    }
+    render_loop();
+  }
+}
+
+void SimFrameSource::render_loop() {
+  // The block's inputs: angles and rates at the render instant. Allocated once per activation,
+  // before the first frame.
   model::PortValue angles{Eigen::VectorXd::Zero(2), {}}, rates{Eigen::VectorXd::Zero(2), {}};
   model::PortValue focal_length{Eigen::VectorXd::Zero(1), {}}, focus_distance{Eigen::VectorXd::Zero(1), {}};
   const model::PortValue* inputs[4] = {&angles, &rates, &focal_length, &focus_distance};
@@ -137,11 +166,24 @@ void SimFrameSource::wait_ready(Nanoseconds t) {
   });
 }
 
-void SimFrameSource::stop_thread() {
+void SimFrameSource::park() {
   {
     const std::lock_guard lock(rendered_mutex_);
     running_ = false;
   }
+  rendered_cv_.notify_all();
+  std::unique_lock lock(control_mutex_);
+  control_cv_.wait(lock, [&] { return parked_ || !thread_.joinable(); });
+}
+
+void SimFrameSource::stop_thread() {
+  {
+    const std::lock_guard lock(control_mutex_);
+    exit_ = true;
+    const std::lock_guard rendered_lock(rendered_mutex_);
+    running_ = false;
+  }
+  control_cv_.notify_all();
   rendered_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
@@ -156,7 +198,7 @@ Status SimFrameSource::on_read(camera::Frame& out) {
 }
 
 Status SimFrameSource::on_deactivate() {
-  stop_thread();
+  park();
   return Status::success();
 }
 
@@ -166,7 +208,7 @@ Status SimFrameSource::on_cleanup() {
 }
 
 Status SimFrameSource::on_reset() {
-  stop_thread();
+  park();
   block_.reset();
   return Status::success();
 }

@@ -13,7 +13,9 @@
 // those rates: model/scene/camera_render_block.hpp). Stamps: Frame::time = t_n* (the render
 // instant, on the loop clock), device_time = t_n* - t0, sequence = device_frame_id = n*.
 // Pixels and noise are exactly CameraRenderBlock's for the same inputs (it does the render).
-// A render that throws stops the thread; read() then returns kDeactivate naming the camera.
+// A render that throws stops the rendering; read() then returns kDeactivate naming the camera.
+// The render thread lives from the first activate() to the destructor and parks between
+// activations, so a restart after a safe stop reuses it and the renderer's per-thread buffers.
 // The render thread lowers its own scheduling priority by kRenderNice (Linux per-thread nice):
 // when the machine cannot render every camera at its frame rate, the cameras drop frames
 // instead of starving the loop thread that consumes them (as real cameras would not load the
@@ -63,6 +65,8 @@ class SimFrameSource final : public camera::FrameSource, public LockstepParticip
   [[nodiscard]] std::uint64_t frames_rendered() const { return rendered_.load(); }
   /// Sequence number of the last frame rendered, or -1 (any thread).
   [[nodiscard]] long long last_sequence() const { return last_sequence_.load(); }
+  /// The render thread's id (default-constructed before the first activate(); for tests).
+  [[nodiscard]] std::thread::id render_thread_id() const { return thread_.get_id(); }
   [[nodiscard]] const std::string& camera() const { return camera_; }
 
   /// Lockstep: nothing to integrate (the scene is a function of time).
@@ -80,8 +84,10 @@ class SimFrameSource final : public camera::FrameSource, public LockstepParticip
   Status on_read(camera::Frame& out) override;
 
  private:
-  void render_loop();
-  void stop_thread();
+  void worker();       // the thread: parks while inactive, renders while active
+  void render_loop();  // one activation's frames, until deactivate or a render failure
+  void park();         // stops rendering and waits until the thread is parked
+  void stop_thread();  // ends the thread (destructor)
   Status fail(std::string message);
 
   std::shared_ptr<const SimulatedWorld> world_;
@@ -97,6 +103,11 @@ class SimFrameSource final : public camera::FrameSource, public LockstepParticip
   std::atomic<std::uint64_t> rendered_{0};
   std::atomic<long long> last_sequence_{-1};
   std::thread thread_;
+  std::mutex control_mutex_;             // guards generation_, parked_, exit_
+  std::condition_variable control_cv_;   // activation, parking, exit
+  std::uint64_t generation_ = 0;         // activations so far; the thread serves each once
+  bool parked_ = true;
+  bool exit_ = false;
   std::mutex rendered_mutex_;
   std::condition_variable rendered_cv_;  // notified after each frame and when the thread ends
   std::string error_, render_error_;

@@ -119,5 +119,38 @@ TEST(StallRule, SupervisorLeavesAMovingUnitAlone) {
   EXPECT_EQ(r.reason, StopReason::kCompleted) << r.message;
 }
 
+// A loop overrun is not a stalled axis: the read of slot 5 spends 35 ms of fake-clock time (a
+// loaded machine), so the loop skips the periods it missed; the supervisor restarts its
+// stalled-axis window at the first cycle after them, and the still unit trips t_stall of
+// on-time cycles later, not at slot 11 as without the overrun.
+TEST(StallRule, AnOverrunRestartsTheWindow) {
+  using namespace std::chrono_literals;
+  const double T = 0.01;
+  FakeClock clock;
+  hw::testing::ProbeDevice unit("pan_tilt", {model::PortSpec::vector("rate_command", 2, "rad/s")},
+                                {model::PortSpec::vector("angle", 2, "rad")});
+  unit.hook = [&](long long n) {
+    if (n == 5) clock.advance(35ms);
+  };
+  const std::array<double, 2> rate{0.5, 0.0};
+  LoopConfig c;
+  c.period = T;
+  c.watchdog_thread = false;
+  FixedRateLoop loop(testing::constant_rate(T, &rate), {&unit}, clock, c);
+  const AxisLimits l{-1.0, 1.0, 2.0, 100.0};
+  SafetyConfig sc = SafetyConfig::for_pan_tilt("pan_tilt", CommandKind::kVelocity, l, l);
+  sc.stall = kParams;
+  loop.add_filter(std::make_unique<SafetySupervisor>(sc));
+  loop.configure();
+  loop.activate();
+  const LoopResult r = loop.run(1000);
+  EXPECT_EQ(r.reason, StopReason::kGuard);
+  ASSERT_GE(unit.reads_t.size(), 7u);
+  const double resumed = unit.reads_t[6];
+  EXPECT_GT(resumed, 6 * T + 1e-9) << "the overrun skipped periods";
+  // The window restarts at the resumed cycle; the trip is t_stall later (to the slot grid).
+  EXPECT_NEAR(static_cast<double>(r.slot) * T, resumed + kParams.time, 1e-9);
+}
+
 }  // namespace
 }  // namespace saccade::hw::safety

@@ -136,6 +136,33 @@ TEST(SimFrameSource, NewestFrameOnlyStampedAtItsDueTime) {
   EXPECT_TRUE(src.cleanup().ok());
 }
 
+// A restart after a safe stop is deactivate() then activate(): the same render thread serves
+// the second activation (its per-thread buffers are kept, docs/soak.md), paced from the new t0.
+TEST(SimFrameSource, ReactivationReusesTheRenderThreadAndRestartsThePacing) {
+  FakeClock clock(5s);
+  auto platform = std::make_shared<FixedAngles>();
+  SimFrameSource src("cam1", world_with(platform), "cam1", clock);
+  ASSERT_TRUE(src.configure().ok());
+  EXPECT_EQ(src.render_thread_id(), std::thread::id{});
+  ASSERT_TRUE(src.activate().ok());
+  const std::thread::id first = src.render_thread_id();
+  EXPECT_NE(first, std::thread::id{});
+  ASSERT_TRUE(wait_rendered(src, 0));
+  EXPECT_TRUE(src.deactivate().ok());
+  const std::uint64_t rendered_while_active = src.frames_rendered();
+  clock.advance(1s);
+  EXPECT_EQ(src.frames_rendered(), rendered_while_active);  // parked: nothing renders
+  ASSERT_TRUE(src.activate().ok());  // t0 = 6 s
+  EXPECT_EQ(src.render_thread_id(), first);
+  ASSERT_TRUE(wait_rendered(src, 0));
+  camera::Frame f;
+  ASSERT_TRUE(src.read(f).ok());
+  EXPECT_EQ(f.sequence, 0u);
+  EXPECT_EQ(f.time, Nanoseconds{6'000'000'000});
+  EXPECT_TRUE(src.deactivate().ok());
+  EXPECT_TRUE(src.cleanup().ok());
+}
+
 TEST(SimFrameSource, FrameFollowsADevsimServoMovedThroughTheRealDriver) {
   FakeClock clock;
   auto unit = make_pan_tilt("devsim+dynamixel:?ids=1,2&mode=position&watchdog_ms=2540&timeout_ms=500", "head");
