@@ -47,4 +47,32 @@ DatasetIndex open_dataset_index(const std::string& directory, const std::vector<
   return ix;
 }
 
+const std::string& DatasetRow::field(const std::string& name) const {
+  static const std::string kAbsent;
+  const auto it = index_.column.find(name);
+  return it == index_.column.end() ? kAbsent : fields_[it->second];
+}
+
+double DatasetRow::number(const char* name) const { return parse_csv_number(field(name), where_, name); }
+
+void DatasetRow::fail(const std::string& name, const std::string& message) const {
+  throw std::runtime_error(fmt::format("{}: column {}: {}", where_, name, message));
+}
+
+void for_each_dataset_row(DatasetIndex& index, const std::function<void(const DatasetRow&)>& read_row) {
+  std::string line;
+  bool any = false;
+  for (int number = 2; std::getline(index.in, line); ++number) {
+    if (is_blank_csv_line(line)) continue;
+    std::string where = fmt::format("{}: line {}", index.path, number);
+    std::vector<std::string> fields = split_csv_line(line);
+    if (fields.size() != index.header.size()) {
+      throw std::runtime_error(fmt::format("{}: {} fields, the header has {}", where, fields.size(), index.header.size()));
+    }
+    read_row(DatasetRow(index, number, std::move(fields), std::move(where)));
+    any = true;
+  }
+  if (!any) throw std::runtime_error(fmt::format("{}: no images listed", index.path));
+}
+
 }  // namespace saccade::identification

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <fstream>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,5 +26,33 @@ struct DatasetIndex {
 ///         column (listing `expected`), or a missing required column.
 DatasetIndex open_dataset_index(const std::string& directory, const std::vector<std::string>& known,
                                 const std::vector<std::string>& required, const std::string& expected);
+
+/// One row of index.csv as the row reader hands it out: its fields by column name and the
+/// prefix of its messages, "<index>: line N".
+class DatasetRow {
+ public:
+  DatasetRow(const DatasetIndex& index, int line, std::vector<std::string> fields, std::string where)
+      : index_(index), line_(line), fields_(std::move(fields)), where_(std::move(where)) {}
+  [[nodiscard]] int line() const { return line_; }
+  [[nodiscard]] const std::string& where() const { return where_; }
+  /// The field of column `name` ("" when the index has no such column).
+  [[nodiscard]] const std::string& field(const std::string& name) const;
+  /// The field of column `name` as a number. @throws std::runtime_error "<where>: column <name>: ..."
+  [[nodiscard]] double number(const char* name) const;
+  /// @throws std::runtime_error "<where>: column <name>: <message>"
+  [[noreturn]] void fail(const std::string& name, const std::string& message) const;
+
+ private:
+  const DatasetIndex& index_;
+  int line_;
+  std::vector<std::string> fields_;
+  std::string where_;
+};
+
+/// Calls `read_row` for every non-blank row after the header, in order.
+/// @throws std::runtime_error "<index>: line N: K fields, the header has M" for a row of the
+///         wrong width, "<index>: no images listed" for an index without rows, or what
+///         `read_row` throws.
+void for_each_dataset_row(DatasetIndex& index, const std::function<void(const DatasetRow&)>& read_row);
 
 }  // namespace saccade::identification

@@ -1,4 +1,5 @@
-// Reading follows the lens dataset's reader (strict header, one message per bad field);
+// Reading shares the lens dataset's reader (identification/dataset_folder.hpp: strict header,
+// one message per bad field);
 // rendering uses the scene renderer with the thin lens at (f(z), a(p, z)) of the truth map and
 // pinhole intrinsics at f(z), the model CameraRenderBlock's zoom input uses.
 #include "identification/focus/focus_dataset.hpp"
@@ -29,43 +30,33 @@ FocusDataset read_focus_dataset(const std::string& directory) {
   ds.pixel_pitch = read_dataset_pixel_pitch(directory);
   const std::vector<std::string> known{"image", "kind", "distance_m", "zoom_position", "focus_position", "size_m"};
   DatasetIndex ix = open_dataset_index(directory, known, known, "image, kind, distance_m, zoom_position, focus_position, size_m");
-  const std::string& index = ix.path;
-  std::ifstream& in = ix.in;
-  const std::vector<std::string>& header = ix.header;
-  std::map<std::string, size_t>& column = ix.column;
-  std::string line;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (is_blank_csv_line(line)) continue;
-    const std::string where = fmt::format("{}: line {}", index, number);
-    const std::vector<std::string> f = split_csv_line(line);
-    if (f.size() != header.size()) throw std::runtime_error(fmt::format("{}: {} fields, the header has {}", where, f.size(), header.size()));
+  for_each_dataset_row(ix, [&](const DatasetRow& r) {
     FocusDatasetRow row;
-    row.line = number;
-    row.image = f[column["image"]];
-    if (row.image.empty()) throw std::runtime_error(fmt::format("{}: column image: is empty", where));
-    const std::string& kind = f[column["kind"]];
+    row.line = r.line();
+    row.image = r.field("image");
+    if (row.image.empty()) r.fail("image", "is empty");
+    const std::string& kind = r.field("kind");
     if (kind == "focus") {
       row.kind = FocusDatasetRow::Kind::kFocus;
     } else if (kind == "size") {
       row.kind = FocusDatasetRow::Kind::kSize;
     } else {
-      throw std::runtime_error(fmt::format("{}: column kind: must be 'focus' or 'size', got '{}'", where, kind));
+      r.fail("kind", fmt::format("must be 'focus' or 'size', got '{}'", kind));
     }
-    row.distance = parse_csv_number(f[column["distance_m"]], where, "distance_m");
-    if (!(row.distance > 0.0)) throw std::runtime_error(fmt::format("{}: column distance_m: must be > 0", where));
-    row.zoom = parse_csv_number(f[column["zoom_position"]], where, "zoom_position");
-    row.focus = parse_csv_number(f[column["focus_position"]], where, "focus_position");
+    row.distance = r.number("distance_m");
+    if (!(row.distance > 0.0)) r.fail("distance_m", "must be > 0");
+    row.zoom = r.number("zoom_position");
+    row.focus = r.number("focus_position");
     for (const auto& [v, name] : {std::pair{row.zoom, "zoom_position"}, std::pair{row.focus, "focus_position"}}) {
-      if (v < 0.0 || v > 1.0) throw std::runtime_error(fmt::format("{}: column {}: must be in [0, 1]", where, name));
+      if (v < 0.0 || v > 1.0) r.fail(name, "must be in [0, 1]");
     }
     if (row.kind == FocusDatasetRow::Kind::kSize) {
-      if (f[column["size_m"]].empty()) throw std::runtime_error(fmt::format("{}: column size_m: is empty; a size image needs the disc diameter", where));
-      row.size = parse_csv_number(f[column["size_m"]], where, "size_m");
-      if (!(*row.size > 0.0)) throw std::runtime_error(fmt::format("{}: column size_m: must be > 0", where));
+      if (r.field("size_m").empty()) r.fail("size_m", "is empty; a size image needs the disc diameter");
+      row.size = r.number("size_m");
+      if (!(*row.size > 0.0)) r.fail("size_m", "must be > 0");
     }
     ds.rows.push_back(std::move(row));
-  }
-  if (ds.rows.empty()) throw std::runtime_error(fmt::format("{}: no images listed", index));
+  });
   return ds;
 }
 

@@ -31,45 +31,31 @@ LensDataset read_lens_dataset(const std::string& directory) {
   DatasetIndex ix = open_dataset_index(directory, {"camera", "depth_m", "image", "kind", "size_m"},
                                        {"camera", "depth_m", "image", "kind"},
                                        "camera, depth_m, image, kind and optionally size_m");
-  const std::string& index = ix.path;
-  std::ifstream& in = ix.in;
-  const std::vector<std::string>& header = ix.header;
-  std::map<std::string, size_t>& column = ix.column;
-  std::string line;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (is_blank_csv_line(line)) continue;
-    const std::string where = fmt::format("{}: line {}", index, number);
-    const std::vector<std::string> fields = split_csv_line(line);
-    if (fields.size() != header.size()) {
-      throw std::runtime_error(fmt::format("{}: {} fields, the header has {}", where, fields.size(), header.size()));
-    }
+  for_each_dataset_row(ix, [&](const DatasetRow& r) {
     LensDatasetRow row;
-    row.line = number;
-    const double camera = parse_csv_number(fields[column["camera"]], where, "camera");
+    row.line = r.line();
+    const double camera = r.number("camera");
     if (camera != std::floor(camera) || camera < 1) {
-      throw std::runtime_error(fmt::format("{}: column camera: must be a camera number >= 1, got '{}'", where, fields[column["camera"]]));
+      r.fail("camera", fmt::format("must be a camera number >= 1, got '{}'", r.field("camera")));
     }
     row.camera = static_cast<int>(camera);
-    row.depth = parse_csv_number(fields[column["depth_m"]], where, "depth_m");
-    if (!(row.depth > 0.0)) throw std::runtime_error(fmt::format("{}: column depth_m: must be > 0", where));
-    row.image = fields[column["image"]];
-    if (row.image.empty()) throw std::runtime_error(fmt::format("{}: column image: is empty", where));
-    const std::string& kind = fields[column["kind"]];
+    row.depth = r.number("depth_m");
+    if (!(row.depth > 0.0)) r.fail("depth_m", "must be > 0");
+    row.image = r.field("image");
+    if (row.image.empty()) r.fail("image", "is empty");
+    const std::string& kind = r.field("kind");
     if (kind == "point") {
       row.kind = LensDatasetRow::Kind::kPoint;
     } else if (kind == "disc") {
       row.kind = LensDatasetRow::Kind::kDisc;
-      if (!column.count("size_m") || fields[column["size_m"]].empty()) {
-        throw std::runtime_error(fmt::format("{}: column size_m: is empty; a disc needs its diameter", where));
-      }
-      row.size = parse_csv_number(fields[column["size_m"]], where, "size_m");
-      if (!(*row.size > 0.0)) throw std::runtime_error(fmt::format("{}: column size_m: must be > 0", where));
+      if (r.field("size_m").empty()) r.fail("size_m", "is empty; a disc needs its diameter");
+      row.size = r.number("size_m");
+      if (!(*row.size > 0.0)) r.fail("size_m", "must be > 0");
     } else {
-      throw std::runtime_error(fmt::format("{}: column kind: must be 'point' or 'disc', got '{}'", where, kind));
+      r.fail("kind", fmt::format("must be 'point' or 'disc', got '{}'", kind));
     }
     ds.rows.push_back(std::move(row));
-  }
-  if (ds.rows.empty()) throw std::runtime_error(fmt::format("{}: no images listed", index));
+  });
   return ds;
 }
 
