@@ -186,4 +186,12 @@ void TargetLossGate::output(double t, const model::BlockState& x, const model::I
   y[1][0] = next[kLost];
 }
 
+void TargetLossGate::output_and_update(double t, const model::BlockState& x, const model::InputPorts& u,
+                                       model::OutputPorts& y, Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  step(t, x.xd, u, xd_next);
+  y[0][0] = xd_next[kOutPan];
+  y[0][1] = xd_next[kOutTilt];
+  y[1][0] = xd_next[kLost];
+}
+
 }  // namespace saccade::controllers

@@ -96,6 +96,9 @@ class TargetLossGate final : public model::Block {
   void update(double t, const model::BlockState& x, const model::InputPorts& u,
               Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   void output(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override;
+  /// step() once for the outputs and the next state.
+  void output_and_update(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y,
+                         Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   [[nodiscard]] const TargetLossParams& params() const { return p_; }
 
   /// Discrete-state layout (for tests and logs).

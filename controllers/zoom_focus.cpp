@@ -143,4 +143,12 @@ void ZoomFocusController::output(double, const model::BlockState& x, const model
   y[1][0] = c.p_cmd;
 }
 
+void ZoomFocusController::output_and_update(double, const model::BlockState& x, const model::InputPorts& u,
+                                            model::OutputPorts& y, Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  const auto c = compute(x, u);
+  xd_next << (c.have_ref ? 1.0 : 0.0), c.z_ref, c.f_cmd, c.p_cmd;
+  y[0][0] = c.f_cmd;
+  y[1][0] = c.p_cmd;
+}
+
 }  // namespace saccade::controllers

@@ -86,6 +86,9 @@ class ZoomFocusController final : public model::Block {
   void update(double t, const model::BlockState& x, const model::InputPorts& u,
               Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   void output(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override;
+  /// compute() once for the outputs and the next state.
+  void output_and_update(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y,
+                         Eigen::Ref<Eigen::VectorXd> xd_next) const override;
 
  private:
   struct Commands {

@@ -24,6 +24,7 @@ bool whole_multiple(double x, double T) {
 
 std::string_view to_string(StopReason r) {
   switch (r) {
+    case StopReason::kNone: return "none";
     case StopReason::kCompleted: return "completed";
     case StopReason::kStopRequested: return "stop requested";
     case StopReason::kGuard: return "guard";
@@ -34,7 +35,18 @@ std::string_view to_string(StopReason r) {
   return "?";
 }
 
-bool LoopResult::safe_stop() const { return reason != StopReason::kCompleted && reason != StopReason::kStopRequested; }
+bool LoopResult::safe_stop() const {
+  switch (reason) {
+    case StopReason::kGuard:
+    case StopReason::kDeviceFault:
+    case StopReason::kDeviceErrors:
+    case StopReason::kWatchdog: return true;
+    case StopReason::kNone:
+    case StopReason::kCompleted:
+    case StopReason::kStopRequested: return false;
+  }
+  return false;
+}
 
 FixedRateLoop::FixedRateLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<LoopDevice*> devices,
                              Clock& clock, LoopConfig config)
@@ -237,10 +249,7 @@ void FixedRateLoop::configure() {
   }
   const model::Diagram& d = *diagram_;
   ctx_ = std::make_unique<model::DiagramContext>(d.create_context());
-  std::vector<model::Period> periods;
-  for (int b : d.sampled_blocks()) periods.push_back(*d.block(b).period());
-  schedule_ = model::SampleSchedule(std::move(periods));
-  due_.assign(d.sampled_blocks().size(), 0);
+  stepper_ = model::DiscreteStepper(d);
   export_mask_.assign(static_cast<size_t>(d.num_blocks()), 0);
   for (int o = 0; o < d.num_exported_outputs(); ++o) export_mask_[static_cast<size_t>(d.exported_output(o).block)] = 1;
   consecutive_errors_.assign(devices_.size(), 0);
@@ -277,20 +286,15 @@ bool FixedRateLoop::handle_status(Status s, size_t i, Fault& fault) noexcept {
   return false;
 }
 
-void FixedRateLoop::step_diagram(long long slot, double t) noexcept {
-  const model::Diagram& d = *diagram_;
-  model::DiagramContext& ctx = *ctx_;
-  // After skipped periods, drop their instants: the schedule resumes at the slot being run.
-  const double pending = schedule_.next_time();
-  if (pending < t && !model::SampleSchedule::same_instant(pending, t)) schedule_.start_at(t);
-  const bool any_due = schedule_.pop_due(t, due_);
-  if (slot == 0) d.initialize_outputs(t, ctx);
-  if (any_due) {
-    d.set_due(ctx, due_);
-    d.sample(t, ctx, export_mask_);
+void FixedRateLoop::step_diagram(double t, bool first) noexcept {
+  // The first cycle of a run evaluates every output once (the initial held values); after
+  // skipped periods or a pause the stepper drops their instants and resumes at this slot.
+  if (first) {
+    stepper_.start(t, *ctx_);
   } else {
-    d.evaluate(t, ctx, export_mask_);
+    stepper_.resume_at(t);
   }
+  stepper_.step(t, *ctx_, export_mask_);
 }
 
 void FixedRateLoop::safe_stop(const Fault& fault) noexcept {
@@ -352,7 +356,6 @@ LoopResult FixedRateLoop::run_slots(long long max_slots, bool resuming) {
   const Nanoseconds t0 = t0_;
   long long k = 0;
   if (resuming) k = std::max<long long>(last_slot_ + 1, (now - t0).count() / period_ns_.count() + 1);
-  schedule_.start_at(slots.instant(k));
   watchdog_->arm(now);
 
   // ---- real-time path: no allocation, no exceptions below this line until the loop ends ----
@@ -384,7 +387,7 @@ LoopResult FixedRateLoop::run_slots(long long max_slots, bool resuming) {
     // A header assignment: a reference-count increment, no pixel copy, no allocation.
     for (const FrameCopy& c : frame_copies_) ctx_->exported_input(c.exported_input).frame = c.device->frame_state_value(c.frame_state);
 
-    step_diagram(k, t);
+    step_diagram(t, !resuming && previous_slot < 0);
 
     for (const CommandCopy& c : command_copies_) c.device->command_value(c.command) = ctx_->output(c.output).vector;
     const double dt = previous_slot >= 0 ? t - previous_t : 0.0;
@@ -440,10 +443,11 @@ LoopResult FixedRateLoop::run_slots(long long max_slots, bool resuming) {
   watchdog_->disarm();
   watchdog_->stop();
   LoopResult result;
-  result.reason = fault.reason;
+  // Out of the loop without a fault: the requested slots elapsed.
+  result.reason = fault.reason == StopReason::kNone ? StopReason::kCompleted : fault.reason;
   result.slot = k;
   result.t = slots.instant(k);
-  if (fault.reason == StopReason::kCompleted || fault.reason == StopReason::kStopRequested) {
+  if (!result.safe_stop()) {
     normal_stop();
   } else {
     safe_stop(fault);

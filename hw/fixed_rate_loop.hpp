@@ -7,9 +7,11 @@
 //   stop flag set?  -> stop (kStopRequested);   watchdog tripped? -> safe stop (kWatchdog)
 //   read:   every device read(t_k, T); copy its bound states (vectors; frames as headers) into
 //           the exported inputs
-//   update: the sampled blocks due at t_k (model::SampleSchedule, the Simulator's rule) are
-//           evaluated and updated with Diagram::set_due/sample at the NOMINAL t_k; exported
-//           outputs are evaluated (held outputs of sampled blocks, fresh stateless ones)
+//   update: model::DiscreteStepper, the Simulator's and replay's stepper: the first cycle of a
+//           run evaluates every output once (start), a cycle after skipped periods drops their
+//           instants (resume_at); then the sampled blocks due at the NOMINAL t_k are
+//           evaluated and updated, and the exported outputs evaluated (held outputs of
+//           sampled blocks, fresh stateless ones)
 //   guard:  copy exported outputs into the bound device commands; every CommandFilter
 //           (CommandGuard first) checks them -> trip = safe stop (kGuard), nothing written
 //   write:  every device write(t_k, T); e = now(); watchdog heartbeat; observer
@@ -57,12 +59,13 @@
 #include "hw/realtime.hpp"
 #include "hw/watchdog.hpp"
 #include "model/diagram.hpp"
-#include "model/sample_schedule.hpp"
+#include "model/discrete_stepper.hpp"
 
 namespace saccade::hw {
 
 /// Why run() returned.
 enum class StopReason {
+  kNone,           ///< not stopped: a loop that has not run, or a cycle without a fault
   kCompleted,      ///< the requested number of slots elapsed
   kStopRequested,  ///< request_stop() or the stop flag (SIGINT/SIGTERM)
   kGuard,          ///< a CommandFilter tripped (safe stop)
@@ -74,7 +77,7 @@ std::string_view to_string(StopReason r);
 
 /// The outcome of run().
 struct LoopResult {
-  StopReason reason = StopReason::kCompleted;
+  StopReason reason = StopReason::kNone;
   std::string message;  ///< the guard's, device's or watchdog's message (empty when completed)
   std::string device;   ///< the failing device, if any
   long long slot = -1;  ///< slot k of the stop
@@ -176,7 +179,7 @@ class FixedRateLoop {
     model::PortLocator output;
   };
   struct Fault {
-    StopReason reason = StopReason::kCompleted;
+    StopReason reason = StopReason::kNone;  // no fault (yet)
     std::string_view message;
     const LoopDevice* device = nullptr;
     int element = -1;
@@ -187,7 +190,7 @@ class FixedRateLoop {
   void check_rates() const;
   void check_frame_formats() const;
   bool handle_status(Status s, size_t device_index, Fault& fault) noexcept;
-  void step_diagram(long long slot, double t) noexcept;
+  void step_diagram(double t, bool first) noexcept;
   LoopResult run_slots(long long max_slots, bool resuming);
   void safe_stop(const Fault& fault) noexcept;
   void normal_stop() noexcept;
@@ -207,8 +210,8 @@ class FixedRateLoop {
   Nanoseconds t0_{0};        // the time base of run() (kept by resume())
   long long last_slot_ = -1;  // the last executed slot
   std::unique_ptr<model::DiagramContext> ctx_;
-  model::SampleSchedule schedule_;
-  std::vector<char> due_, export_mask_;
+  model::DiscreteStepper stepper_;
+  std::vector<char> export_mask_;
   std::vector<StateCopy> state_copies_;
   std::vector<FrameCopy> frame_copies_;
   std::vector<CommandCopy> command_copies_;

@@ -59,6 +59,12 @@ void Block::update(double, const BlockState&, const InputPorts&, Eigen::Ref<Eige
   SACCADE_CHECK(xd_next.size() == 0);  // a block with discrete state must override this
 }
 
+void Block::output_and_update(double t, const BlockState& x, const InputPorts& u, OutputPorts& y,
+                              Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  output(t, x, u, y);
+  update(t, x, u, xd_next);
+}
+
 bool Block::direct_feedthrough(int, int) const { return true; }
 
 int Block::declare_input(PortSpec spec) {

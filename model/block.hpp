@@ -85,6 +85,18 @@ class Block {
   /// y = g(t, x, u). Vector outputs arrive sized as declared.
   virtual void output(double t, const BlockState& x, const InputPorts& u, OutputPorts& y) const = 0;
 
+  /// At a sampled block's instant t_k: y = g(t_k, x[k], u) and x_d[k+1] = f_d(t_k, x[k], u)
+  /// together (`xd_next` arrives holding x_d[k]). At the sample instants of a block with
+  /// discrete state the Diagram calls this instead of output() and update(), so a block whose
+  /// output and update compute the same step (a tracker's frame, a filter's correction)
+  /// overrides it and computes that step once per instant. (Not for a block one of whose
+  /// sources comes after it in the evaluation order, i.e. closes a loop through an input
+  /// without feedthrough: its update must wait for that source, so it gets output() and, after
+  /// the instant's evaluation, update().) An override must give exactly what output() and
+  /// update() give; the default calls the two.
+  virtual void output_and_update(double t, const BlockState& x, const InputPorts& u, OutputPorts& y,
+                                 Eigen::Ref<Eigen::VectorXd> xd_next) const;
+
   /// Whether output `output_port` depends on input `input_port` at the same instant.
   [[nodiscard]] virtual bool direct_feedthrough(int input_port, int output_port) const;
 

@@ -203,6 +203,22 @@ void Diagram::finalize() {
   }
   derivative_mask_.assign(static_cast<size_t>(n), 0);
   for (int b : continuous_) merge(derivative_mask_, needs_for_inputs_[static_cast<size_t>(b)]);
+
+  // A block all of whose sources come before it in the evaluation order sees, when its output
+  // is evaluated at an instant, the inputs its update would see after the whole instant's
+  // evaluation; only such a block's output and update can be computed in one call. (A source
+  // reached through an input without feedthrough may come later, closing a loop.)
+  std::vector<int> position(static_cast<size_t>(n), 0);
+  for (size_t i = 0; i < order_.size(); ++i) position[static_cast<size_t>(order_[i])] = static_cast<int>(i);
+  inputs_precede_.assign(static_cast<size_t>(n), 1);
+  for (int b = 0; b < n; ++b) {
+    for (int i = 0; i < block(b).num_inputs(); ++i) {
+      const InputSource& s = source(b, i);
+      if (s.exported_input < 0 && position[static_cast<size_t>(s.output.block)] > position[static_cast<size_t>(b)]) {
+        inputs_precede_[static_cast<size_t>(b)] = 0;
+      }
+    }
+  }
 }
 
 DiagramContext Diagram::create_context() const {
@@ -252,11 +268,19 @@ DiagramContext Diagram::create_context() const {
   return ctx;
 }
 
-void Diagram::evaluate_block(double t, int b, DiagramContext& ctx) const {
+void Diagram::evaluate_block(double t, int b, DiagramContext& ctx, bool at_instant) const {
   const auto bi = static_cast<size_t>(b);
   auto& outs = ctx.outputs_[bi];
   OutputPorts y(std::span<PortValue>(outs.data(), outs.size()));
-  blocks_[bi]->output(t, ctx.states_[bi], ctx.inputs(b), y);
+  const Block& blk = *blocks_[bi];
+  if (at_instant && ctx.due_[bi] && blk.num_discrete_states() > 0 && inputs_precede_[bi]) {
+    // The block's instant: its output and x_d[k+1] in one call (Block::output_and_update), the
+    // latter into the scratch, committed by sample() once every due update has read x_d[k].
+    ctx.xd_scratch_[bi] = ctx.states_[bi].xd;
+    blk.output_and_update(t, ctx.states_[bi], ctx.inputs(b), y, ctx.xd_scratch_[bi]);
+  } else {
+    blk.output(t, ctx.states_[bi], ctx.inputs(b), y);
+  }
   const auto& specs = blocks_[bi]->output_ports();
   for (size_t o = 0; o < specs.size(); ++o) {
     if (specs[o].kind == PortKind::kVector) {
@@ -268,12 +292,12 @@ void Diagram::evaluate_block(double t, int b, DiagramContext& ctx) const {
   }
 }
 
-void Diagram::evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask) const {
+void Diagram::evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask, bool at_instant) const {
   for (int b : order_) {
     const auto bi = static_cast<size_t>(b);
     if (!mask[bi]) continue;
     if (is_sampled_[bi] && !ctx.due_[bi]) continue;  // held between its sample instants
-    evaluate_block(t, b, ctx);
+    evaluate_block(t, b, ctx, at_instant);
   }
 }
 
@@ -295,7 +319,7 @@ void Diagram::scatter_continuous_state(Eigen::Ref<const Eigen::VectorXd> xc, Dia
 
 void Diagram::derivatives(double t, DiagramContext& ctx, Eigen::Ref<Eigen::VectorXd> xcdot) const {
   SACCADE_CHECK(xcdot.size() == num_xc_);
-  evaluate_masked(t, ctx, derivative_mask_);
+  evaluate_masked(t, ctx, derivative_mask_, false);
   for (int b : continuous_) {
     const auto bi = static_cast<size_t>(b);
     blocks_[bi]->derivatives(t, ctx.states_[bi], ctx.inputs(b),
@@ -305,7 +329,7 @@ void Diagram::derivatives(double t, DiagramContext& ctx, Eigen::Ref<Eigen::Vecto
 
 void Diagram::continuous_block_inputs(double t, DiagramContext& ctx, Eigen::Ref<Eigen::VectorXd> u) const {
   SACCADE_CHECK(u.size() == continuous_input_size_);
-  evaluate_masked(t, ctx, derivative_mask_);
+  evaluate_masked(t, ctx, derivative_mask_, false);
   int offset = 0;
   for (int b : continuous_) {
     const InputPorts in = ctx.inputs(b);
@@ -338,14 +362,16 @@ void Diagram::sample(double t, DiagramContext& ctx, const std::vector<char>& ext
       if (extra_outputs[b]) merge(mask, needs_for_outputs_[b]);
     }
   }
-  evaluate_masked(t, ctx, mask);
-  // All due updates read x_d[k]; commit x_d[k+1] only after every one has been computed.
+  // Every due block is in the mask: each whose inputs precede it computes its output and
+  // x_d[k+1] here, in one call; the others' updates follow, once their inputs are all fresh.
+  evaluate_masked(t, ctx, mask, true);
   for (int b : sampled_) {
     const auto bi = static_cast<size_t>(b);
-    if (!ctx.due_[bi] || blocks_[bi]->num_discrete_states() == 0) continue;
+    if (!ctx.due_[bi] || blocks_[bi]->num_discrete_states() == 0 || inputs_precede_[bi]) continue;
     ctx.xd_scratch_[bi] = ctx.states_[bi].xd;
     blocks_[bi]->update(t, ctx.states_[bi], ctx.inputs(b), ctx.xd_scratch_[bi]);
   }
+  // All due updates read x_d[k]; commit x_d[k+1] only after every one has been computed.
   for (int b : sampled_) {
     const auto bi = static_cast<size_t>(b);
     if (!ctx.due_[bi] || blocks_[bi]->num_discrete_states() == 0) continue;
@@ -360,11 +386,11 @@ void Diagram::evaluate(double t, DiagramContext& ctx, const std::vector<char>& b
   for (size_t b = 0; b < mask.size(); ++b) {
     if (blocks_needed[b]) merge(mask, needs_for_outputs_[b]);
   }
-  evaluate_masked(t, ctx, mask);
+  evaluate_masked(t, ctx, mask, false);
 }
 
 void Diagram::initialize_outputs(double t, DiagramContext& ctx) const {
-  for (int b : order_) evaluate_block(t, b, ctx);
+  for (int b : order_) evaluate_block(t, b, ctx, false);
 }
 
 std::vector<char> Diagram::dependencies_of_output(PortLocator where) const {

@@ -84,7 +84,8 @@ class Diagram {
   /// Marks which sampled blocks have a sample instant now (`due[i]` for sampled_blocks()[i]).
   void set_due(DiagramContext& ctx, const std::vector<char>& due) const;
   /// At a sample instant: evaluates the outputs the due blocks need (due sampled blocks are
-  /// re-evaluated with their pre-update state; others hold), then applies every due update
+  /// re-evaluated with their pre-update state, each with its update in one
+  /// Block::output_and_update call; others hold), then commits every due update
   /// simultaneously (all of them read x_d[k]). `extra` lists further blocks whose outputs
   /// must be fresh afterwards (recorded or exported outputs), or is empty.
   void sample(double t, DiagramContext& ctx, const std::vector<char>& extra_outputs) const;
@@ -101,8 +102,10 @@ class Diagram {
   friend class DiagramBuilder;
   Diagram() = default;
   void finalize();  // validates and precomputes; called by DiagramBuilder::build()
-  void evaluate_block(double t, int b, DiagramContext& ctx) const;
-  void evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask) const;
+  // at_instant: the call of sample(), where a due block with discrete state also computes
+  // x_d[k+1] (Block::output_and_update); elsewhere outputs only.
+  void evaluate_block(double t, int b, DiagramContext& ctx, bool at_instant) const;
+  void evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask, bool at_instant) const;
 
   std::vector<std::shared_ptr<const Block>> blocks_;
   std::vector<std::string> names_;
@@ -121,6 +124,7 @@ class Diagram {
   std::vector<std::vector<char>> needs_for_outputs_;  // per block: blocks its outputs depend on
   std::vector<std::vector<char>> needs_for_inputs_;   // per block: blocks its inputs depend on
   std::vector<char> derivative_mask_;
+  std::vector<char> inputs_precede_;  // per block: every source comes before it in order_
 };
 
 }  // namespace saccade::model

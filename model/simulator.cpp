@@ -1,6 +1,7 @@
 // The sample-and-hold simulation loop; the algorithm is written out in simulator.hpp.
 #include "model/simulator.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace saccade::model {
@@ -26,19 +27,13 @@ void Simulator::add_monitor(Period period, std::vector<PortLocator> outputs, Mon
 
 void Simulator::initialize() {
   const Diagram& d = *diagram_;
-  std::vector<Period> periods;
-  for (int b : d.sampled_blocks()) periods.push_back(*d.block(b).period());
-  for (const Period& p : monitor_periods_) periods.push_back(p);
-  schedule_ = SampleSchedule(std::move(periods));
-  schedule_.start_at(t_);
-  updates_.assign(d.sampled_blocks().size(), 0);
-  block_due_.assign(d.sampled_blocks().size(), 0);
+  stepper_ = DiscreteStepper(d, monitor_periods_);
   extra_.assign(static_cast<size_t>(d.num_blocks()), 0);
   xc_.resize(d.num_continuous_states());
   u_before_.resize(d.continuous_input_size());
   u_after_.resize(d.continuous_input_size());
 
-  d.initialize_outputs(t_, ctx_);
+  stepper_.start(t_, ctx_);
   if (d.num_continuous_states() > 0) {
     integrator_ = make_integrator(config_.integrator, d.num_continuous_states(),
                                   [this](double t, Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xdot) {
@@ -56,21 +51,15 @@ void Simulator::handle_instant(double t) {
   const bool continuous = d.num_continuous_states() > 0;
   if (continuous) d.continuous_block_inputs(t, ctx_, u_before_);
 
-  schedule_.pop_due(t, due_);
-  const size_t num_sampled = d.sampled_blocks().size();
+  stepper_.begin(t);
   std::fill(extra_.begin(), extra_.end(), 0);
-  for (size_t i = 0; i < num_sampled; ++i) {
-    block_due_[i] = due_[i];
-    updates_[i] += due_[i];
-  }
   for (size_t m = 0; m < monitors_.size(); ++m) {
-    if (!due_[num_sampled + m]) continue;
+    if (!stepper_.extra_due(static_cast<int>(m))) continue;
     for (size_t b = 0; b < extra_.size(); ++b) extra_[b] = static_cast<char>(extra_[b] | monitors_[m].blocks[b]);
   }
-  d.set_due(ctx_, block_due_);
-  d.sample(t, ctx_, extra_);
+  stepper_.sample(t, ctx_, extra_);
   for (size_t m = 0; m < monitors_.size(); ++m) {
-    if (due_[num_sampled + m]) monitors_[m].callback(t, ctx_);
+    if (stepper_.extra_due(static_cast<int>(m))) monitors_[m].callback(t, ctx_);
   }
 
   if (continuous) {
@@ -87,7 +76,7 @@ void Simulator::advance_to(double t_final) {
   if (t_final < t_) throw std::invalid_argument("Simulator::advance_to: t_final is before the current time");
   const Diagram& d = *diagram_;
   while (true) {
-    const double t_event = schedule_.next_time();
+    const double t_event = stepper_.next_instant();
     const bool event_before_end = t_event < t_final && !SampleSchedule::same_instant(t_event, t_final);
     const double t_stop = event_before_end ? t_event : t_final;
     if (d.num_continuous_states() > 0 && t_stop > t_) {
@@ -103,7 +92,7 @@ void Simulator::advance_to(double t_final) {
 long long Simulator::update_count(int block) const {
   const auto& sampled = diagram_->sampled_blocks();
   for (size_t i = 0; i < sampled.size(); ++i) {
-    if (sampled[i] == block) return i < updates_.size() ? updates_[i] : 0;
+    if (sampled[i] == block) return initialized_ ? stepper_.update_count(static_cast<int>(i)) : 0;
   }
   return 0;
 }

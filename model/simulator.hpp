@@ -4,7 +4,8 @@
 // Algorithm of advance_to(t_final), from the current time t:
 //
 //   on the first call: evaluate every output once at t0 (initial held values)
-//   loop:
+//   loop (the instants and the due blocks: model::DiscreteStepper, shared with the hardware
+//   FixedRateLoop and replay):
 //     t_e = earliest pending sample instant (blocks' periods and monitors), offset + k T
 //     if t_e >= t_final:  integrate x_c to t_final (stop time t_final); t = t_final; return
 //     integrate x_c to t_e with CVodeSetStopTime(t_e)          -- never past an instant
@@ -24,7 +25,7 @@
 #include <vector>
 
 #include "model/diagram.hpp"
-#include "model/sample_schedule.hpp"
+#include "model/discrete_stepper.hpp"
 #include "model/simulator_config.hpp"
 
 namespace saccade::model {
@@ -71,9 +72,8 @@ class Simulator {
   std::unique_ptr<Integrator> integrator_;
   std::vector<Monitor> monitors_;
   std::vector<Period> monitor_periods_;
-  SampleSchedule schedule_;  // sampled blocks first, then monitors
-  std::vector<char> due_, block_due_, extra_;
-  std::vector<long long> updates_;
+  DiscreteStepper stepper_;  // sampled blocks first, then monitors
+  std::vector<char> extra_;
   Eigen::VectorXd xc_, u_before_, u_after_;
   double t_ = 0.0;
   bool initialized_ = false;

@@ -30,6 +30,8 @@ saccade_test_suite(verification)
 saccade_test_suite(hw)
 saccade_test_suite(systems)
 saccade_test_suite(view)
+# The allocation counter of the tracker's first-frame test.
+target_sources(saccade_estimation_tests PRIVATE hw/allocation_counter_support.cpp)
 if(TARGET saccade_view_tests)
   # The HTTP client of the endpoint tests, the allocation counter of the publishing-path test,
   # and the saccade binary the run tests start.

@@ -4,6 +4,7 @@
 #include "estimation/kmeans/kmeans_tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -206,46 +207,49 @@ KMeansTrackerState KMeansTracker::initialise_from_box(const cv::Mat& frame, cons
   Eigen::Matrix<double, 5, 1> scale;
   scale << cw.x(), cw.y(), cw.z(), sp, sp;
 
-  // Samples: pixels of the ellipse inscribed in the box (mostly target).
-  std::vector<Feature> samples;
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      const double dx = (x - s.ellipse.centre.x()) / hw;
-      const double dy = (y - s.ellipse.centre.y()) / hh;
-      if (dx * dx + dy * dy <= 1.0) {
-        samples.push_back(internal::read_feature(frame, Eigen::Vector2d(x, y)));
+  // Samples: pixels of the ellipse inscribed in the box (mostly target), visited in place in
+  // row-major order: no sample array, so the first frame's initialisation (inside a fixed-rate
+  // loop's step) does not allocate.
+  const auto for_each_sample = [&](auto&& visit) {
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        const double dx = (x - s.ellipse.centre.x()) / hw;
+        const double dy = (y - s.ellipse.centre.y()) / hh;
+        if (dx * dx + dy * dy <= 1.0) visit(internal::read_feature(frame, Eigen::Vector2d(x, y)));
       }
     }
-  }
+  };
   const auto dist = [&](const Feature& a, const Feature& b) {
     return (a - b).cwiseProduct(scale).squaredNorm();
   };
   // Farthest-point seeding from the box-centre pixel: deterministic, and it puts one seed on
-  // each distinct colour of a multi-coloured target.
-  std::vector<Feature> centres;
-  centres.push_back(internal::read_feature(frame, s.ellipse.centre));
-  std::vector<double> nearest(samples.size(), std::numeric_limits<double>::infinity());
-  while (static_cast<int>(centres.size()) < n_target) {
-    std::size_t best = 0;
+  // each distinct colour of a multi-coloured target. A sample's distance to the nearest seed
+  // is recomputed over the seeds so far (the minimum is exact, so this is the running minimum).
+  std::array<Feature, kMaxTargetCentres> centres;
+  int num_centres = 0;
+  centres[static_cast<std::size_t>(num_centres++)] = internal::read_feature(frame, s.ellipse.centre);
+  while (num_centres < n_target) {
+    Feature best = centres[0];
     double best_d = -1.0;
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      nearest[k] = std::min(nearest[k], dist(samples[k], centres.back()));
-      if (nearest[k] > best_d) {
-        best_d = nearest[k];
-        best = k;
+    for_each_sample([&](const Feature& f) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < num_centres; ++i) nearest = std::min(nearest, dist(f, centres[static_cast<std::size_t>(i)]));
+      if (nearest > best_d) {
+        best_d = nearest;
+        best = f;
       }
-    }
-    centres.push_back(samples[best]);
+    });
+    centres[static_cast<std::size_t>(num_centres++)] = best;
   }
-  std::vector<Feature> sums(centres.size());
-  std::vector<int> counts(centres.size());
+  std::array<Feature, kMaxTargetCentres> sums;
+  std::array<int, kMaxTargetCentres> counts;
   for (int it = 0; it < params_.box_kmeans_iterations; ++it) {
     std::fill(sums.begin(), sums.end(), Feature::Zero());
     std::fill(counts.begin(), counts.end(), 0);
-    for (const Feature& f : samples) {
+    for_each_sample([&](const Feature& f) {
       std::size_t best = 0;
       double best_d = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < centres.size(); ++i) {
+      for (std::size_t i = 0; i < static_cast<std::size_t>(num_centres); ++i) {
         const double d = dist(f, centres[i]);
         if (d < best_d) {
           best_d = d;
@@ -254,8 +258,8 @@ KMeansTrackerState KMeansTracker::initialise_from_box(const cv::Mat& frame, cons
       }
       sums[best] += f;
       ++counts[best];
-    }
-    for (std::size_t i = 0; i < centres.size(); ++i) {
+    });
+    for (std::size_t i = 0; i < static_cast<std::size_t>(num_centres); ++i) {
       if (counts[i] > 0) {
         centres[i] = sums[i] / counts[i];
       }

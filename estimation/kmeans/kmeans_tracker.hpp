@@ -105,7 +105,8 @@ class KMeansTracker {
   /// Convenience initialisation from a bounding box: n_target centres found by K-means (farthest-
   /// point seeding, box_kmeans_iterations Lloyd iterations) on the pixels of the ellipse inscribed
   /// in the box, and a search ellipse centred on the box whose contour passes through the box
-  /// corners (semi-axes sqrt(2) w/2 and sqrt(2) h/2). Allocates (not a real-time call).
+  /// corners (semi-axes sqrt(2) w/2 and sqrt(2) h/2). Allocates nothing on valid input (it runs
+  /// in a fixed-rate loop's first frame); throws only on the input errors below.
   /// @throws std::invalid_argument for a bad frame, a box not inside the frame or smaller than
   /// 2 x 2, or n_target outside 1..kMaxTargetCentres.
   [[nodiscard]] KMeansTrackerState initialise_from_box(const cv::Mat& frame, const cv::Rect& box,

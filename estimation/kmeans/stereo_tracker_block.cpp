@@ -46,6 +46,48 @@ double target_image_size(const KMeansTrackerState& state) noexcept {
   return det > 0.0 ? 4.0 * std::pow(det, 0.25) : 0.0;
 }
 
+namespace {
+// Everything KMeansTracker::initialise / initialise_from_box would refuse on a frame of the
+// camera's size, decided here: the first frame's initialisation runs inside the loop's step,
+// which must not throw.
+void check_initialisation(const TrackerInitialisation& init, int width, int height, const char* camera) {
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return p.allFinite() && p.x() >= -0.5 && p.y() >= -0.5 && p.x() < width - 0.5 && p.y() < height - 0.5;
+  };
+  if (init.mode == TrackerInitialisation::Mode::kPoints) {
+    if (init.target_points.empty() || static_cast<int>(init.target_points.size()) > kMaxTargetCentres) {
+      throw std::invalid_argument(fmt::format("StereoTrackerBlock: camera {} initialisation needs 1..{} target points",
+                                              camera, kMaxTargetCentres));
+    }
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : init.target_points) {
+      if (!inside(p)) {
+        throw std::invalid_argument(
+            fmt::format("StereoTrackerBlock: camera {} initialisation target point outside the image", camera));
+      }
+      centroid += p;
+    }
+    centroid /= static_cast<double>(init.target_points.size());
+    if (!init.background_point.allFinite() || !((init.background_point - centroid).squaredNorm() > 0.0)) {
+      throw std::invalid_argument(fmt::format(
+          "StereoTrackerBlock: camera {} initialisation background point must be finite and off the target centroid",
+          camera));
+    }
+    return;
+  }
+  if (init.box_target_centres < 1 || init.box_target_centres > kMaxTargetCentres) {
+    throw std::invalid_argument(fmt::format("StereoTrackerBlock: camera {} initialisation box_target_centres must be in 1..{}",
+                                            camera, kMaxTargetCentres));
+  }
+  const cv::Rect& b = init.box;
+  if (b.width < 2 || b.height < 2 || b.x < 0 || b.y < 0 || b.x + b.width > width || b.y + b.height > height) {
+    throw std::invalid_argument(fmt::format(
+        "StereoTrackerBlock: camera {} initialisation box must be at least 2 x 2 and inside the {} x {} image", camera,
+        width, height));
+  }
+}
+}  // namespace
+
 StereoTrackerBlock::StereoTrackerBlock(const StereoTrackerParams& params)
     : params_(params), tracker_(params.tracker) {
   if (!(std::isfinite(params_.period) && params_.period > 0.0)) {
@@ -72,12 +114,8 @@ StereoTrackerBlock::StereoTrackerBlock(const StereoTrackerParams& params)
       throw std::invalid_argument(
           fmt::format("StereoTrackerBlock: camera {} reference_focal_length must be > 0", names[i]));
     }
-    const auto& init = params_.initialisation[static_cast<size_t>(i)];
-    if (init.mode == TrackerInitialisation::Mode::kPoints &&
-        (init.target_points.empty() || static_cast<int>(init.target_points.size()) > kMaxTargetCentres)) {
-      throw std::invalid_argument(fmt::format(
-          "StereoTrackerBlock: camera {} initialisation needs 1..{} target points", names[i], kMaxTargetCentres));
-    }
+    check_initialisation(params_.initialisation[static_cast<size_t>(i)], cam.intrinsics().width(),
+                         cam.intrinsics().height(), names[i]);
   }
   if ((params_.cameras[1].unit->X_WC(params_.cameras[1].camera_number, 0.0, 0.0).translation() -
        params_.cameras[0].unit->X_WC(params_.cameras[0].camera_number, 0.0, 0.0).translation())
@@ -159,7 +197,11 @@ StereoFrameResult StereoTrackerBlock::compute(const model::BlockState& x, const 
     states[1] = KMeansTrackerState::unpack(x.xd.segment(1 + n, n));
   }
   const std::array<cv::Mat, 2> frames = {u.frame(0), u.frame(1)};
-  if (frames[0].type() != CV_8UC3 || frames[1].type() != CV_8UC3 || frames[0].empty() || frames[1].empty()) {
+  const auto bad = [&](size_t i) {
+    const model::optics::CameraIntrinsics& K = params_.cameras[i].intrinsics();
+    return frames[i].type() != CV_8UC3 || frames[i].cols != K.width() || frames[i].rows != K.height();
+  };
+  if (bad(0) || bad(1)) {
     StereoFrameResult r;
     r.states = states;
     r.status = {TrackStatus::kBadFrame, TrackStatus::kBadFrame};
@@ -168,19 +210,16 @@ StereoFrameResult StereoTrackerBlock::compute(const model::BlockState& x, const 
   return process(initialised, states, frames, {Eigen::Vector2d(u[2]), Eigen::Vector2d(u[3])}, {u[4][0], u[5][0]});
 }
 
-void StereoTrackerBlock::update(double, const model::BlockState& x, const model::InputPorts& u,
-                                Eigen::Ref<Eigen::VectorXd> xd_next) const {
+void StereoTrackerBlock::write_state(const StereoFrameResult& r, const model::BlockState& x,
+                                     Eigen::Ref<Eigen::VectorXd> xd_next) {
   constexpr int n = KMeansTrackerState::kPackedSize;
-  const auto r = compute(x, u);
   if (r.status[0] == TrackStatus::kBadFrame && x.xd[0] < 0.5) return;  // nothing to initialise from
   xd_next[0] = 1.0;
   r.states[0].pack(xd_next.segment(1, n));
   r.states[1].pack(xd_next.segment(1 + n, n));
 }
 
-void StereoTrackerBlock::output(double, const model::BlockState& x, const model::InputPorts& u,
-                                model::OutputPorts& y) const {
-  const auto r = compute(x, u);
+void StereoTrackerBlock::write_outputs(const StereoFrameResult& r, model::OutputPorts& y) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   y[0] = r.states[0].ellipse.centre;
   y[1] = r.states[1].ellipse.centre;
@@ -197,6 +236,25 @@ void StereoTrackerBlock::output(double, const model::BlockState& x, const model:
     y[8].setConstant(nan);
   }
   y[9] << static_cast<double>(r.status[0]), static_cast<double>(r.status[1]);
+}
+
+void StereoTrackerBlock::update(double, const model::BlockState& x, const model::InputPorts& u,
+                                Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  write_state(compute(x, u), x, xd_next);
+}
+
+void StereoTrackerBlock::output(double, const model::BlockState& x, const model::InputPorts& u,
+                                model::OutputPorts& y) const {
+  write_outputs(compute(x, u), y);
+}
+
+// The frame's step once: both trackers, the coupling and the triangulation feed the outputs and
+// the next state alike.
+void StereoTrackerBlock::output_and_update(double, const model::BlockState& x, const model::InputPorts& u,
+                                           model::OutputPorts& y, Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  const StereoFrameResult r = compute(x, u);
+  write_outputs(r, y);
+  write_state(r, x, xd_next);
 }
 
 }  // namespace saccade::estimation::kmeans

@@ -132,6 +132,9 @@ class StereoTrackerBlock final : public model::Block {
   void update(double t, const model::BlockState& x, const model::InputPorts& u,
               Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   void output(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override;
+  /// The frame's step computed once for the outputs and the next state.
+  void output_and_update(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y,
+                         Eigen::Ref<Eigen::VectorXd> xd_next) const override;
 
   /// One frame on explicit states (what update() and output() do). `initialised` false runs the
   /// initialisation first. @throws std::invalid_argument only from the initialisation.
@@ -146,6 +149,8 @@ class StereoTrackerBlock final : public model::Block {
 
  private:
   StereoFrameResult compute(const model::BlockState& x, const model::InputPorts& u) const;
+  static void write_outputs(const StereoFrameResult& r, model::OutputPorts& y);
+  static void write_state(const StereoFrameResult& r, const model::BlockState& x, Eigen::Ref<Eigen::VectorXd> xd_next);
   StereoTrackerParams params_;
   KMeansTracker tracker_;
 };

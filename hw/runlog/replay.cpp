@@ -14,7 +14,7 @@
 
 #include "hw/runlog/diagram_log.hpp"
 #include "model/io/atomic_output.hpp"
-#include "model/sample_schedule.hpp"
+#include "model/discrete_stepper.hpp"
 
 namespace saccade::hw::runlog {
 namespace {
@@ -73,10 +73,7 @@ ReplayResult replay_run_log(const RunLog& log, const model::Diagram& d, std::ost
   if (log.records() == 0) return result;
 
   model::DiagramContext ctx = d.create_context();
-  std::vector<model::Period> periods;
-  for (int b : d.sampled_blocks()) periods.push_back(*d.block(b).period());
-  model::SampleSchedule schedule(std::move(periods));
-  std::vector<char> due;
+  model::DiscreteStepper stepper(d);
   const std::vector<char> none;
 
   auto set_inputs = [&](std::size_t r) {
@@ -86,16 +83,13 @@ ReplayResult replay_run_log(const RunLog& log, const model::Diagram& d, std::ost
     }
   };
   auto instant = [&](double t, const std::vector<char>& fresh) {
-    schedule.pop_due(t, due);
-    d.set_due(ctx, due);
-    d.sample(t, ctx, fresh);
+    stepper.step(t, ctx, fresh);
     ++result.instants;
   };
 
   const double t0 = log.time(0);
-  schedule.start_at(t0);
   set_inputs(0);
-  d.initialize_outputs(t0, ctx);
+  stepper.start(t0, ctx);
   double t_prev = t0;
   char buf[32];
   for (std::size_t r = 0; r < log.records(); ++r) {
@@ -103,11 +97,9 @@ ReplayResult replay_run_log(const RunLog& log, const model::Diagram& d, std::ost
     if (t < t_prev) throw std::invalid_argument("replay: time goes backwards at cycle " + std::to_string(log.cycles[r]));
     t_prev = t;
     if (timing == ReplayTiming::kLoggedCycles) {
-      if (schedule.next_time() < t && !model::SampleSchedule::same_instant(schedule.next_time(), t)) schedule.start_at(t);
+      stepper.resume_at(t);  // the loop's rule for the instants of skipped periods
     } else {
-      while (schedule.next_time() < t && !model::SampleSchedule::same_instant(schedule.next_time(), t)) {
-        instant(schedule.next_time(), none);
-      }
+      while (stepper.pending_before(t)) instant(stepper.next_instant(), none);
     }
     set_inputs(r);
     instant(t, extra);

@@ -3,15 +3,17 @@
 //
 // Input mapping: every exported input `u` of the diagram (vector ports only) is fed from the
 // log's input columns "u" (size 1) or "u[0]" .. "u[n-1]" (size n), as RunLogSchema::add_vector
-// names them. Timing: the log's nominal cycle instants t_r drive the diagram with the
-// Simulator's sample-and-hold semantics (model/simulator.hpp), without continuous states:
+// names them. Timing: the log's nominal cycle instants t_r drive the diagram through the
+// stepper the Simulator and the fixed-rate loop use (model/discrete_stepper.hpp), without
+// continuous states:
 //
 //   start the schedule of the sampled blocks at t_0; set the inputs of record 0;
 //   evaluate every output once at t_0 (initial held values)
 //   for each record r:
 //     for each sample instant t_e < t_r not yet processed:
 //       kAllInstants: run it with the inputs held from record r-1 (set_due + sample);
-//       kLoggedCycles: drop it, as the fixed-rate loop drops the instants of skipped periods
+//       kLoggedCycles: drop it (DiscreteStepper::resume_at), as the fixed-rate loop drops the
+//       instants of skipped periods
 //       (a loop's run log has one record per executed cycle, so only those instants ran)
 //     set the exported inputs from record r
 //     run the instant t_r (due blocks: those with an instant at t_r; outputs refreshed)

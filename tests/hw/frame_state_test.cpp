@@ -13,6 +13,7 @@
 #include "loop_test_support.hpp"
 #include "model/diagram_builder.hpp"
 #include "tests/hw/allocation_counter.hpp"
+#include "tests/hw/allocation_window.hpp"
 
 namespace saccade::hw {
 namespace {
@@ -210,35 +211,19 @@ TEST(FrameState, DeclarationErrorsNameTheState) {
   EXPECT_THROW(b.declare_vector_as_frame(), std::invalid_argument);
 }
 
-class CountingWindow final : public CycleObserver {
- public:
-  explicit CountingWindow(long long last) : last_(last) {}
-  void on_cycle(const CycleRecord& r, const model::DiagramContext&, const std::vector<LoopDevice*>&) noexcept override {
-    if (r.slot == 0) testing::set_allocation_counting(true);
-    if (r.slot == last_) {
-      counted_ = testing::allocations_counted();
-      testing::set_allocation_counting(false);
-    }
-  }
-  [[nodiscard]] long counted() const { return counted_; }
-
- private:
-  long long last_;
-  long counted_ = -1;
-};
-
 TEST(FrameState, HandingFramesToTheDiagramDoesNotAllocate) {
   const double T = 0.001;
   FakeClock clock;
   FrameProbe cam("cam");
-  FixedRateLoop loop(reader_diagram(T, "image"), {&cam}, clock, config_for(T));
-  CountingWindow window(199);
+  testing::StartCountingOnFirstRead start;
+  FixedRateLoop loop(reader_diagram(T, "image"), {&start, &cam}, clock, config_for(T));
+  testing::CountingWindow window(199);
   loop.set_observer(&window);
   loop.configure();
   loop.activate();
   SACCADE_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   ASSERT_EQ(loop.run(200).reason, StopReason::kCompleted);
-  EXPECT_EQ(window.counted(), 0) << "allocations during cycles 1..199";
+  EXPECT_EQ(window.counted(), 0) << "allocations during cycles 0..199";
 }
 
 }  // namespace

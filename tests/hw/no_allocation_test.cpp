@@ -1,6 +1,7 @@
 // The real-time path does not allocate: heap allocations are counted while the loop runs
-// its cycles (from the end of the first cycle, which evaluates every block once, to the last
-// one), with a P controller on a SimulatedMotorDevice under both integrators.
+// its cycles, from the first device read of slot 0 (so the first cycle, which evaluates every
+// block once and runs the first instant, is counted) to the last one, with a P controller on
+// a SimulatedMotorDevice.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -12,31 +13,14 @@
 #include "loop_test_support.hpp"
 #include "model/diagram_builder.hpp"
 #include "tests/hw/allocation_counter.hpp"
+#include "tests/hw/allocation_window.hpp"
 
 namespace saccade::hw {
 namespace {
 
-class CountingWindow final : public CycleObserver {
- public:
-  explicit CountingWindow(long long last) : last_(last) {}
-  void on_cycle(const CycleRecord& r, const model::DiagramContext&, const std::vector<LoopDevice*>&) noexcept override {
-    if (r.slot == 0) testing::set_allocation_counting(true);
-    if (r.slot == last_) {
-      counted_ = testing::allocations_counted();
-      testing::set_allocation_counting(false);
-    }
-  }
-
-  [[nodiscard]] long counted() const { return counted_; }
-
- private:
-  long long last_;
-  long counted_ = -1;
-};
-
 class NoAllocation : public ::testing::TestWithParam<model::IntegrationMethod> {};
 
-TEST_P(NoAllocation, CyclesAfterTheFirstDoNotAllocate) {
+TEST_P(NoAllocation, NoCycleAllocatesTheFirstIncluded) {
   const double T = 0.002;
   FakeClock clock;
   SimulatedMotorDevice::Settings s;
@@ -55,8 +39,9 @@ TEST_P(NoAllocation, CyclesAfterTheFirstDoNotAllocate) {
   rule.max = 1.0;
   rule.max_rate = 100.0;
   c.guard.push_back(rule);
-  FixedRateLoop loop(b.build(), {&motor}, clock, c);
-  CountingWindow window(499);
+  testing::StartCountingOnFirstRead start;
+  FixedRateLoop loop(b.build(), {&start, &motor}, clock, c);
+  testing::CountingWindow window(499);
   loop.set_observer(&window);
   loop.configure();
   loop.activate();
@@ -64,7 +49,7 @@ TEST_P(NoAllocation, CyclesAfterTheFirstDoNotAllocate) {
   const LoopResult r = loop.run(500);
   EXPECT_EQ(r.reason, StopReason::kCompleted);
   EXPECT_EQ(loop.stats().cycles, 500);
-  EXPECT_EQ(window.counted(), 0) << "allocations during cycles 1..499";
+  EXPECT_EQ(window.counted(), 0) << "allocations during cycles 0..499";
 }
 
 // RK4 only: counted at the C-allocator level, SUNDIALS' CVODE makes a few malloc calls per

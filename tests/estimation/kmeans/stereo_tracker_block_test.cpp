@@ -1,14 +1,21 @@
-// Stereo tracker block: visual-line triangulation against a known point, ports, and one frame on
-// a synthetic pair in which the constrained camera's centre is moved onto the epipolar line.
+// Stereo tracker block: visual-line triangulation against a known point, ports, one frame on a
+// synthetic pair in which the constrained camera's centre is moved onto the epipolar line, the
+// frame step computed once for output and update, and a first frame that neither allocates nor
+// throws.
 #include "estimation/kmeans/stereo_tracker_block.hpp"
 
 #include "estimation/triangulation.hpp"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
+
+#include "model/diagram_builder.hpp"
+#include "model/discrete_stepper.hpp"
+#include "tests/hw/allocation_counter.hpp"
 
 namespace saccade::estimation::kmeans {
 namespace {
@@ -117,6 +124,125 @@ TEST(StereoTrackerBlock, PortsAndBadParameters) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("baseline"), std::string::npos);
+  }
+}
+
+
+std::array<cv::Mat, 2> disc_pair(int right_row) {
+  std::array<cv::Mat, 2> frames;
+  for (int i = 0; i < 2; ++i) frames[static_cast<size_t>(i)] = cv::Mat(120, 160, CV_8UC3, cv::Scalar(200, 160, 60));
+  cv::circle(frames[0], cv::Point(80, 60), 12, cv::Scalar(20, 20, 230), cv::FILLED);
+  cv::circle(frames[1], cv::Point(80, right_row), 12, cv::Scalar(20, 20, 230), cv::FILLED);
+  return frames;
+}
+
+// The block alone in a diagram, its inputs exported (frames, zero angles, f = 10 mm).
+std::shared_ptr<const model::Diagram> tracker_diagram(const StereoTrackerParams& p) {
+  model::DiagramBuilder b;
+  b.add<StereoTrackerBlock>("tracker", p);
+  for (const char* in : {"frame_left", "frame_right", "angles_left", "angles_right", "focal_length_left",
+                         "focal_length_right"}) {
+    b.export_input(in, std::string("tracker.") + in);
+  }
+  b.export_output("centre_left", "tracker.centre_left");
+  return b.build();
+}
+
+void feed(model::DiagramContext& ctx, const std::array<cv::Mat, 2>& frames) {
+  ctx.exported_input(0).frame = frames[0];
+  ctx.exported_input(1).frame = frames[1];
+  ctx.exported_input(4).vector[0] = 0.01;
+  ctx.exported_input(5).vector[0] = 0.01;
+}
+
+// output_and_update (one frame step for both) gives exactly what output() and update() give,
+// on the first frame (initialisation) and on the next.
+TEST(StereoTrackerBlock, OneStepForOutputAndUpdateEqualsTheTwoCalls) {
+  for (const auto mode : {TrackerInitialisation::Mode::kPoints, TrackerInitialisation::Mode::kBox}) {
+    auto p = pair_params(CouplingMethod::kRelativeReliability);
+    for (auto& init : p.initialisation) {
+      init.mode = mode;
+      init.box = cv::Rect(66, 46, 28, 28);
+    }
+    auto d = tracker_diagram(p);
+    const StereoTrackerBlock& block = dynamic_cast<const StereoTrackerBlock&>(d->block(0));
+    model::DiagramContext ctx = d->create_context();
+    model::BlockState x = block.initial_state();
+    for (const int row : {66, 68}) {
+      feed(ctx, disc_pair(row));
+      const model::InputPorts u = ctx.inputs(0);
+      std::vector<model::PortValue> y1(static_cast<size_t>(block.num_outputs())), y2(y1.size());
+      for (size_t o = 0; o < y1.size(); ++o) {
+        y1[o].vector = Eigen::VectorXd::Zero(block.output_ports()[o].size);
+        y2[o].vector = y1[o].vector;
+      }
+      model::OutputPorts out1(std::span<model::PortValue>(y1.data(), y1.size()));
+      model::OutputPorts out2(std::span<model::PortValue>(y2.data(), y2.size()));
+      Eigen::VectorXd next1 = x.xd, next2 = x.xd;
+      block.output(0.0, x, u, out1);
+      block.update(0.0, x, u, next1);
+      block.output_and_update(0.0, x, u, out2, next2);
+      for (size_t o = 0; o < y1.size(); ++o) {
+        for (Eigen::Index k = 0; k < y1[o].vector.size(); ++k) {
+          const double a = y1[o].vector[k], b = y2[o].vector[k];
+          EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << block.output_ports()[o].name << "[" << k << "]";
+        }
+      }
+      EXPECT_EQ(next1, next2);
+      x.xd = next1;
+    }
+  }
+}
+
+// Everything the first frame's initialisation would refuse is refused when the block is built,
+// so the loop's first step cannot throw.
+TEST(StereoTrackerBlock, InitialisationTheFirstFrameWouldRefuseIsRefusedAtConstruction) {
+  auto box = pair_params(CouplingMethod::kRelativeReliability);
+  box.initialisation[1].mode = TrackerInitialisation::Mode::kBox;
+  box.initialisation[1].box = cv::Rect(150, 10, 20, 20);  // past the 160-pixel width
+  EXPECT_THROW((void)StereoTrackerBlock(box), std::invalid_argument);
+  box.initialisation[1].box = cv::Rect(10, 10, 20, 20);
+  box.initialisation[1].box_target_centres = 0;
+  EXPECT_THROW((void)StereoTrackerBlock(box), std::invalid_argument);
+  auto points = pair_params(CouplingMethod::kRelativeReliability);
+  points.initialisation[0].target_points = {Eigen::Vector2d(200, 60)};
+  EXPECT_THROW((void)StereoTrackerBlock(points), std::invalid_argument);
+  points.initialisation[0].target_points = {Eigen::Vector2d(80, 85)};  // on the background point
+  EXPECT_THROW((void)StereoTrackerBlock(points), std::invalid_argument);
+}
+
+// The loop's first cycle runs DiscreteStepper::start (every output once) and the first instant
+// (output_and_update) on the first frame pair: the trackers' initialisation included, nothing
+// allocates. A frame of the wrong size is a bad frame, not an exception.
+TEST(StereoTrackerBlock, FirstFrameInitialisationAndStepDoNotAllocate) {
+  SACCADE_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  for (const auto mode : {TrackerInitialisation::Mode::kPoints, TrackerInitialisation::Mode::kBox}) {
+    auto p = pair_params(CouplingMethod::kRelativeReliability);
+    for (auto& init : p.initialisation) {
+      init.mode = mode;
+      init.box = cv::Rect(66, 46, 28, 28);
+    }
+    auto d = tracker_diagram(p);
+    model::DiagramContext ctx = d->create_context();
+    model::DiscreteStepper stepper(*d);
+    const std::vector<char> fresh(static_cast<size_t>(d->num_blocks()), 1);
+    const auto frames = disc_pair(66), later = disc_pair(68);
+    const cv::Mat small(60, 80, CV_8UC3, cv::Scalar::all(0));
+    long count = -1;
+    {
+      hw::testing::AllocationCounter counting;
+      feed(ctx, frames);
+      stepper.start(0.0, ctx);
+      stepper.step(0.0, ctx, fresh);
+      feed(ctx, later);
+      stepper.step(p.period, ctx, fresh);
+      ctx.exported_input(0).frame = small;
+      stepper.step(2 * p.period, ctx, fresh);
+      count = counting.count();
+    }
+    EXPECT_EQ(count, 0) << (mode == TrackerInitialisation::Mode::kBox ? "box" : "points");
+    EXPECT_NEAR(ctx.output({0, 0}).vector.x(), 80.0, 1.0);
+    EXPECT_EQ(stepper.update_count(0), 3);
   }
 }
 

@@ -140,6 +140,24 @@ TEST(Replay, InstantsBetweenRecordsHoldThePreviousInputs) {
   }
 }
 
+TEST(Replay, LoggedCyclesDropTheInstantsBetweenRecordsAsTheLoopDoes) {
+  // The same 20 ms records, block sampled every 10 ms, timing kLoggedCycles: the instants at
+  // t_r + 10 ms are dropped (model::DiscreteStepper::resume_at, the loop's skip rule), so
+  // x[at t_r] = u_0 + .. + u_{r-1} = r (r + 1) / 2, the sums of the every-record case.
+  const RunLog log = make_log(0.02, 5);
+  const auto d = make_diagram(0.01);
+  std::ostringstream csv;
+  const ReplayResult res = replay_run_log(log, *d, csv, ReplayTiming::kLoggedCycles);
+  EXPECT_EQ(res.instants, 5u);
+  std::string header;
+  const auto rows = parse_rows(csv.str(), header);
+  ASSERT_EQ(rows.size(), 5u);
+  for (int r = 0; r < 5; ++r) {
+    EXPECT_DOUBLE_EQ(rows[static_cast<size_t>(r)][1], r * (r + 1) / 2.0) << r;
+    EXPECT_DOUBLE_EQ(rows[static_cast<size_t>(r)][2], 10.0 * r * (r + 1) / 2.0) << r;
+  }
+}
+
 TEST(Replay, ReproducesTheOutputsOfALoggedSimulatorRun) {
   // The "run" is the Simulator (an independent implementation of the sample-and-hold
   // semantics) fed new inputs each 10 ms cycle and logged with the diagram's own layout;

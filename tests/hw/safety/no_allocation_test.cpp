@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/hw/allocation_counter.hpp"
+#include "tests/hw/allocation_window.hpp"
 #include "hw/fixed_rate_loop.hpp"
 #include "hw/pan_tilt_loop_device.hpp"
 #include "hw/safety/safety_supervisor.hpp"
@@ -54,22 +55,6 @@ TEST(SafetyNoAllocation, CheckDoesNotAllocateOnAnyPath) {
   EXPECT_EQ(count, 0);
 }
 
-class CountingWindow final : public CycleObserver {
- public:
-  explicit CountingWindow(long long last) : last_(last) {}
-  void on_cycle(const CycleRecord& r, const model::DiagramContext&, const std::vector<LoopDevice*>&) noexcept override {
-    if (r.slot == 0) hw::testing::set_allocation_counting(true);
-    if (r.slot == last_) {
-      count = hw::testing::allocations_counted();
-      hw::testing::set_allocation_counting(false);
-    }
-  }
-  long count = -1;
-
- private:
-  long long last_;
-};
-
 TEST(SafetyNoAllocation, SupervisedPanTiltCyclesDoNotAllocate) {
   SACCADE_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const double T = 0.002;
@@ -85,11 +70,12 @@ TEST(SafetyNoAllocation, SupervisedPanTiltCyclesDoNotAllocate) {
   c.period = T;
   c.watchdog_thread = false;
   c.guard = SafetySupervisor::guard_rules(sc);
-  FixedRateLoop loop(b.build(), {&dev}, clock, c);
+  hw::testing::StartCountingOnFirstRead start;
+  FixedRateLoop loop(b.build(), {&start, &dev}, clock, c);
   auto owned = std::make_unique<SafetySupervisor>(sc);
   const SafetySupervisor& sup = *owned;
   loop.add_filter(std::move(owned));
-  CountingWindow window(499);
+  hw::testing::CountingWindow window(499);
   loop.set_observer(&window);
   loop.configure();
   loop.activate();
@@ -97,7 +83,7 @@ TEST(SafetyNoAllocation, SupervisedPanTiltCyclesDoNotAllocate) {
   hw::testing::set_allocation_counting(false);
   EXPECT_EQ(r.reason, StopReason::kCompleted) << r.message;
   EXPECT_GT(sup.counters().braking_limited, 0);
-  EXPECT_EQ(window.count, 0) << "allocations during cycles 1..499";
+  EXPECT_EQ(window.counted(), 0) << "allocations during cycles 0..499";
 }
 
 }  // namespace
