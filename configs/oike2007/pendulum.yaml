@@ -76,7 +76,7 @@ scene:
     pattern: doll
     semi_axes: [0.08, 0.15, 0.06]   # m: a doll about 16 cm wide and 30 cm tall
   trajectory:
-    type: pendulum
+    kind: pendulum
     pivot: [0.0, -1.7, 4.0]         # m: 1.7 m above the cameras' height, 4 m in front
     length: 1.5                     # m
     theta0: 0.45                    # rad, released from rest at the same angle for every method

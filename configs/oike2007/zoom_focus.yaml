@@ -71,7 +71,7 @@ scene:
     semi_axes: [0.06, 0.06, 0.06]   # m: a ball of 12 cm diameter
     hsv: [50.0, 0.9, 0.9]           # yellow
   trajectory:
-    type: linear
+    kind: linear
     start: [0.0, -0.1, 2.0]         # m
     velocity: [0.1, 0.0, 1.2]       # m/s: away from the cameras, 2 m -> 5.6 m in 3 s
   background:

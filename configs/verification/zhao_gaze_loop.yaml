@@ -16,7 +16,7 @@ operating_point:
   angle_rad: 0.0
 vision:
   focal_length_m: 0.006          # 6.0 mm, camera 2, Zhao et al. III-A
-  pixel_pitch_m: 10.0e-6         # 10 um, configs/zhao2011/camera_head.yaml
+  pixel_pitch: 10.0e-6         # 10 um, configs/zhao2011/camera_head.yaml
   latency_frames: 1
 gaze:
   kp_rad_per_px: 0.0

@@ -4,7 +4,7 @@
 sensor:
   width_px: 512
   height_px: 512
-  pixel_pitch_m: 10.0e-6        # not stated in the paper; IDP Express camera head, docs/optics.md
+  pixel_pitch: 10.0e-6        # not stated in the paper; IDP Express camera head, docs/optics.md
 pinhole_distance: focal_length  # fx = f / pixel pitch (image_distance: fx = b / pixel pitch)
 object_width_m: 0.007           # 6 x 6 x 7 mm flower, largest side (Zhao et al. IV)
 switching_points: computed      # from eq. (1)-(6); the paper's: [0.215, 0.453, 0.732]

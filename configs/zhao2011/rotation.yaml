@@ -16,16 +16,17 @@ trajectory:
   rev_per_s: 5.0                 # five rotations per second
   phase_rad: 0.0
 scene:
-  background: true
-  background_distance_m: 1.5
-  background_seed: 1
-  background_patches: 150        # 10-50 cm rectangles: few hard edges (docs/zhao2011.md, demosaic fringes)
-  background_min_patch_m: 0.1
-  background_max_patch_m: 0.5
-  background_excluded_hue_half_width_deg: 40   # no background hue within 40 deg of red
+  background:
+    enabled: true
+    distance: 1.5
+    seed: 1
+    patches: 150        # 10-50 cm rectangles: few hard edges (docs/zhao2011.md, demosaic fringes)
+    min_patch: 0.1
+    max_patch: 0.5
+    excluded_half_width_deg: 40   # no background hue within 40 deg of red
 camera:
-  frame_rate_hz: 500
-  exposure_s: 0.001
+  frame_rate: 500
+  exposure: 0.001
   white_level_dn: 220
   noise: true
   max_subsamples: 8

@@ -89,7 +89,7 @@ std::string lens_yaml(const LensIdentification& id) {
     << fmt::format("# from {}. The cameras entries replace those of configs/zhao2011/camera_head.yaml.\n", id.dataset)
     << "# The pixel pitch is not identifiable from pixel measurements; it is the dataset's.\n"
     << "sensor:\n"
-    << fmt::format("  pixel_pitch_m: {:.9g}\n", id.pixel_pitch)
+    << fmt::format("  pixel_pitch: {:.9g}\n", id.pixel_pitch)
     << fmt::format("  width_px: {}\n", id.image_width)
     << fmt::format("  height_px: {}\n", id.image_height)
     << "cameras:\n";

@@ -34,6 +34,10 @@ std::string config_error_message(std::string_view file, std::string_view key, st
 
 void ConfigNode::fail(std::string_view key, std::string_view what) const { throw ConfigError(file(), full_key(key), what); }
 
+void ConfigNode::refuse_renamed(std::string_view old_key, std::string_view new_key) const {
+  if (has(old_key)) fail(old_key, "renamed to '" + std::string(new_key) + "' (docs/configs.md)");
+}
+
 std::optional<YAML::Node> ConfigNode::find(std::string_view key) const {
   if (!node_.IsMap()) return std::nullopt;
   const YAML::Node child = node_[std::string(key)];

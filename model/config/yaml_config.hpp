@@ -123,6 +123,9 @@ class ConfigNode {
   [[nodiscard]] static std::string range_message(double value, double min, double max, Bound lower);
 
   [[nodiscard]] bool has(std::string_view key) const { return find(key).has_value(); }
+  /// A key renamed by the one config convention (docs/configs.md): if `old_key` is given,
+  /// @throws ConfigError "FILE: dotted.old_key: renamed to 'new_key' (docs/configs.md)".
+  void refuse_renamed(std::string_view old_key, std::string_view new_key) const;
   /// Whether `key` is present and holds a list.
   [[nodiscard]] bool is_list(std::string_view key) const {
     const auto node = find(key);

@@ -102,11 +102,12 @@ MeasurementErrorModel CameraHeadConfig::error_model() const {
 
 CameraHeadConfig parse_camera_head_config(const ConfigNode& root) {
   const ConfigNode sensor_node = root.child("sensor");
+  sensor_node.refuse_renamed("pixel_pitch_m", "pixel_pitch");
   const Sensor sensor{sensor_node.get<int>("width_px"), sensor_node.get<int>("height_px"),
-                      sensor_node.get<double>("pixel_pitch_m")};
+                      sensor_node.get<double>("pixel_pitch")};
   (void)sensor_node.check_in("width_px", sensor.width, 1, config::kMaxImageSide);
   (void)sensor_node.check_in("height_px", sensor.height, 1, config::kMaxImageSide);
-  if (!(sensor.pixel_pitch > 0.0)) sensor_node.fail("pixel_pitch_m", "must be > 0");
+  if (!(sensor.pixel_pitch > 0.0)) sensor_node.fail("pixel_pitch", "must be > 0");
 
   PinholeDistance pinhole = PinholeDistance::kFocalLength;
   const std::string p = root.get_or<std::string>("pinhole_distance", "focal_length");

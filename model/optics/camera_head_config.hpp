@@ -3,7 +3,7 @@
 // eq. (5) and which switching points are in force. configs/zhao2011/camera_head.yaml is the
 // Zhao et al. head. Schema (SI units; every key not listed is an error):
 //
-//   sensor: {width_px: 512, height_px: 512, pixel_pitch_m: 10.0e-6}
+//   sensor: {width_px: 512, height_px: 512, pixel_pitch: 10.0e-6}   # pitch in m
 //   pinhole_distance: focal_length        # or image_distance (fx = distance / pitch)
 //   object_width_m: 0.007                 # L of eq. (5)
 //   switching_points: computed            # or a list [z12, z23, ...] in m

@@ -10,6 +10,7 @@
 #include "model/config/input_limits.hpp"
 #include "model/diagram_builder.hpp"
 #include "model/optics/camera_head.hpp"
+#include "model/scene/background_config.hpp"
 #include "model/scene/camera_render_block.hpp"
 #include "model/scene/render_settings_config.hpp"
 
@@ -151,7 +152,8 @@ OikeScene OikeScene::from_yaml(const ConfigNode& node, double duration) {
   model::scene::EllipsoidTarget target(vec3(tn, "semi_axes"), pattern, hsv);
 
   const auto tr = node.child("trajectory");
-  const auto type = tr.get<std::string>("type");
+  tr.refuse_renamed("type", "kind");
+  const auto type = tr.get<std::string>("kind");
   std::shared_ptr<const model::scene::Trajectory> trajectory;
   if (type == "pendulum") {
     trajectory = std::make_shared<model::scene::PendulumTrajectory>(
@@ -162,21 +164,11 @@ OikeScene OikeScene::from_yaml(const ConfigNode& node, double duration) {
                                                                   tr.get_or("bob_amplitude", 0.0),
                                                                   tr.get_or("bob_frequency", 0.0));
   } else {
-    tr.fail("type", "must be pendulum or linear");
+    tr.fail("kind", "must be pendulum or linear");
   }
 
   const auto bn = node.child("background");
-  model::scene::BackgroundSettings bg;
-  bg.distance = bn.get_or("distance", bg.distance);
-  bg.width = bn.get_or("width", bg.width);
-  bg.height = bn.get_or("height", bg.height);
-  bg.texel = bn.get_or("texel", bg.texel);
-  bg.min_patch = bn.get_or("min_patch", bg.min_patch);
-  bg.max_patch = bn.get_or("max_patch", bg.max_patch);
-  bg.patches = bn.get_or("patches", bg.patches);
-  bg.excluded_hue_deg = bn.get_or("excluded_hue_deg", bg.excluded_hue_deg);
-  bg.excluded_half_width_deg = bn.get_or("excluded_half_width_deg", bg.excluded_half_width_deg);
-  bg.seed = static_cast<std::uint64_t>(bn.get_or("seed", 1));
+  const model::scene::BackgroundSettings bg = model::scene::background_settings_from_yaml(bn);
 
   auto scene = std::make_shared<model::scene::Scene>();
   try {

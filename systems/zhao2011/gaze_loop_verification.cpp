@@ -31,9 +31,10 @@ class GazeLoopVerification final : public v::VerifySystem {
     if (!std::isfinite(angle_)) op.fail("angle_rad", "must be finite");
     const ConfigNode vision = root.child("vision");
     const double f = vision.get<double>("focal_length_m");
-    const double delta = vision.get<double>("pixel_pitch_m");
+    vision.refuse_renamed("pixel_pitch_m", "pixel_pitch");
+    const double delta = vision.get<double>("pixel_pitch");
     if (!(f > 0.0)) vision.fail("focal_length_m", "must be > 0");
-    if (!(delta > 0.0)) vision.fail("pixel_pitch_m", "must be > 0");
+    if (!(delta > 0.0)) vision.fail("pixel_pitch", "must be > 0");
     image_gain_ = f / delta;
     latency_frames_ = vision.get<int>("latency_frames");
     if (latency_frames_ < 0) vision.fail("latency_frames", "must be >= 0");

@@ -11,7 +11,7 @@
 //   system: gaze_loop
 //   system_config: PATH            the servo-step system config of the pan axis
 //   operating_point: {angle_rad}
-//   vision: {focal_length_m, pixel_pitch_m, latency_frames}
+//   vision: {focal_length_m, pixel_pitch [m], latency_frames}
 //   gaze: {kp_rad_per_px, ki_rad_per_px_s}
 //   spec, monte_carlo (DcMotorParams fields)
 #pragma once

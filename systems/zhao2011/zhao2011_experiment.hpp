@@ -16,9 +16,8 @@
 //   trajectory: {kind: circle, centre_m, radius_m, rev_per_s, phase_rad}
 //             | {kind: back_and_forth, xy_m, z_near_m, z_far_m, frequency_hz}
 //             | {kind: csv, file}                      (t,x,y,z in s and m, world frame)
-//   scene: {background, background_distance_m, background_seed, background_patches,
-//           background_min_patch_m, background_max_patch_m, background_excluded_hue_half_width_deg}
-//   camera: {frame_rate_hz, exposure_s, white_level_dn, noise, max_subsamples, subsample_pixels}
+//   scene: {background: {enabled, and model/scene/background_config.hpp's keys}}
+//   camera: {frame_rate, exposure, white_level_dn, noise, max_subsamples, subsample_pixels}
 //   vision: {min_mass}
 //   controller: {image_target: principal_point | [u, v], max_correction_rad, fallback_depth_m}
 //   predictor: {enabled, sigma_a_mps2, sigma_r_m (number or [x, y, z]), lead_s, max_coast, gate_sigma,

@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "estimation/velocity_observer.hpp"
 #include "model/config/input_limits.hpp"
 #include "model/optics/switching_points.hpp"
 #include "model/recorder.hpp"
+#include "model/scene/background_config.hpp"
 #include "model/scene/camera_render_block.hpp"
 #include "model/scene/render_settings_config.hpp"
 #include "model/simulator.hpp"
@@ -97,24 +99,29 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   c.trajectory = parse_trajectory(root.child("trajectory"), c.trajectory_description);
 
   if (const auto scene = root.optional_child("scene")) {
-    c.background = scene->get_or<bool>("background", true);
-    c.background_settings.distance = scene->get_or<double>("background_distance_m", c.background_settings.distance);
-    c.background_settings.seed = scene->get_or<std::uint64_t>("background_seed", c.background_settings.seed);
-    c.background_settings.patches = scene->get_or<int>("background_patches", c.background_settings.patches);
-    c.background_settings.min_patch = scene->get_or<double>("background_min_patch_m", c.background_settings.min_patch);
-    c.background_settings.max_patch = scene->get_or<double>("background_max_patch_m", c.background_settings.max_patch);
-    c.background_settings.excluded_half_width_deg =
-        scene->get_or<double>("background_excluded_hue_half_width_deg", c.background_settings.excluded_half_width_deg);
+    // The flat keys of earlier configs; the background: mapping is every system's (docs/configs.md).
+    const std::pair<const char*, const char*> renamed[] = {
+        {"background_distance_m", "background.distance"}, {"background_seed", "background.seed"},
+        {"background_patches", "background.patches"},      {"background_min_patch_m", "background.min_patch"},
+        {"background_max_patch_m", "background.max_patch"},
+        {"background_excluded_hue_half_width_deg", "background.excluded_half_width_deg"}};
+    for (const auto& [old_key, new_key] : renamed) scene->refuse_renamed(old_key, new_key);
+    if (const auto bn = scene->optional_child("background")) {
+      c.background = bn->get_or<bool>("enabled", true);
+      c.background_settings = model::scene::background_settings_from_yaml(*bn, c.background_settings);
+    }
   }
 
   const ConfigNode camera = root.child("camera");
-  const double rate = camera.get<double>("frame_rate_hz");
-  if (!(rate > 0.0)) camera.fail("frame_rate_hz", "must be > 0");
+  camera.refuse_renamed("frame_rate_hz", "frame_rate");
+  camera.refuse_renamed("exposure_s", "exposure");
+  const double rate = camera.get<double>("frame_rate");
+  if (!(rate > 0.0)) camera.fail("frame_rate", "must be > 0");
   c.frame_period = 1.0 / rate;
   (void)model::config::checked_samples(root, "duration_s", c.duration, c.frame_period, model::config::kMaxRecordSamples,
-                                       "frames (at camera.frame_rate_hz)");
-  c.exposure = camera.get<double>("exposure_s");
-  if (!(c.exposure > 0.0 && c.exposure <= c.frame_period)) camera.fail("exposure_s", "must be in (0, 1 / frame_rate_hz]");
+                                       "frames (at camera.frame_rate)");
+  c.exposure = camera.get<double>("exposure");
+  if (!(c.exposure > 0.0 && c.exposure <= c.frame_period)) camera.fail("exposure", "must be in (0, 1 / frame_rate]");
   c.sensor.width = c.head->head.camera(1).intrinsics.width();
   c.sensor.height = c.head->head.camera(1).intrinsics.height();
   c.sensor.output = model::scene::SensorOutput::kBayerRggb;
@@ -179,7 +186,7 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   c.servo_pan = controllers::JointServoAxis::from_yaml(servo.child("pan"));
   c.servo_tilt = controllers::JointServoAxis::from_yaml(servo.child("tilt"));
   if (std::abs(c.servo_pan.pid.period - c.frame_period) > 1e-12 || std::abs(c.servo_tilt.pid.period - c.frame_period) > 1e-12) {
-    servo.fail("pan.pid.period", "must equal 1 / camera.frame_rate_hz (the servo runs at the vision rate)");
+    servo.fail("pan.pid.period", "must equal 1 / camera.frame_rate (the servo runs at the vision rate)");
   }
   if (const auto platform = root.optional_child("platform")) c.platform = model::plants::PanTiltParams::from_yaml(*platform);
 

@@ -43,7 +43,7 @@ inline std::filesystem::path write_escape_config(const std::filesystem::path& di
   std::string scene = read_text(source / "configs/oike2007/pendulum.yaml");
   const std::regex trajectory(R"(  trajectory:\n(    .*\n)+)");
   scene = std::regex_replace(scene, trajectory,
-                             "  trajectory:\n    type: linear\n    start: [0.0, -0.2, 4.0]\n    velocity: [3.0, 0.0, 0.0]\n",
+                             "  trajectory:\n    kind: linear\n    start: [0.0, -0.2, 4.0]\n    velocity: [3.0, 0.0, 0.0]\n",
                              std::regex_constants::format_first_only);
   const auto scene_path = dir / "escape_scene.yaml";
   write_text(scene_path, scene);

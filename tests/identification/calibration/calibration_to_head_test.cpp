@@ -24,7 +24,7 @@ namespace optics = model::optics;
 
 // The nominal config: two 6 mm cameras (fx = 600 px nominal) 120 mm apart, parallel.
 constexpr const char* kNominalHead = R"(
-sensor: {width_px: 640, height_px: 480, pixel_pitch_m: 10.0e-6}
+sensor: {width_px: 640, height_px: 480, pixel_pitch: 10.0e-6}
 object_width_m: 0.05
 switching_points: computed
 calibration: calib.yaml

@@ -172,7 +172,7 @@ TEST_F(HandEyeFiles, OutputLoadsIntoAHeadConfigAsTheTruePlatform) {
   // A one-camera head on a platform whose config says nothing of the offsets: the hand-eye file
   // sets X_HC (head offset 5 mm, so X_HC = X_TH^-1 X_TC) and the tilt-axis offset.
   std::ofstream(dir_ / "head.yaml") << R"(
-sensor: {width_px: 640, height_px: 480, pixel_pitch_m: 10.0e-6}
+sensor: {width_px: 640, height_px: 480, pixel_pitch: 10.0e-6}
 object_width_m: 0.05
 switching_points: computed
 calibration: hand_eye.yaml

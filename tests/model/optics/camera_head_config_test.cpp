@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 const std::string kZhaoConfig = std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/camera_head.yaml";
 
 constexpr const char* kMinimal = R"(
-sensor: {width_px: 512, height_px: 512, pixel_pitch_m: 10.0e-6}
+sensor: {width_px: 512, height_px: 512, pixel_pitch: 10.0e-6}
 object_width_m: 0.007
 switching_points: computed
 cameras:
@@ -102,9 +102,9 @@ TEST(CameraHeadConfig, BadValuesNameTheirKey) {
   EXPECT_THAT([] { (void)parse(edited("focus_distance_m: 0.165", "focus_distance_m: 0.002")); },
               ::testing::ThrowsMessage<std::runtime_error>(
                   AllOf(HasSubstr("test.yaml: cameras[0].focus_distance_m:"), HasSubstr("focus_distance"))));
-  EXPECT_THAT([] { (void)parse(edited("pixel_pitch_m: 10.0e-6", "pixel_pitch_m: ten")); },
+  EXPECT_THAT([] { (void)parse(edited("pixel_pitch: 10.0e-6", "pixel_pitch: ten")); },
               ::testing::ThrowsMessage<std::runtime_error>(
-                  AllOf(HasSubstr("sensor.pixel_pitch_m"), HasSubstr("'ten'"))));
+                  AllOf(HasSubstr("sensor.pixel_pitch"), HasSubstr("'ten'"))));
   EXPECT_THAT([] { (void)parse(edited("object_width_m: 0.007\n", "")); },
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("object_width_m: is missing")));
   EXPECT_THAT([] { (void)parse(edited("switching_points: computed", "switching_points: [0.2, 0.4]")); },

@@ -25,7 +25,7 @@ using ::testing::HasSubstr;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 constexpr const char* kHead = R"(
-sensor: {width_px: 512, height_px: 512, pixel_pitch_m: 10.0e-6}
+sensor: {width_px: 512, height_px: 512, pixel_pitch: 10.0e-6}
 object_width_m: 0.007
 switching_points: computed
 calibration: calib.yaml

@@ -75,7 +75,7 @@ scene:
     pattern: head
     semi_axes: [0.08, 0.11, 0.10]   # m: a head 16 cm wide, 22 cm tall
   trajectory:
-    type: linear
+    kind: linear
     start: [2.6667, -0.1, 2.5]      # m: 2.67 m to the right, 2.5 m in front
     velocity: [-1.0, 0.0, 0.0]      # m/s, walking speed: x = 0 (closest) at t = 2.667 s = frame 80
     bob_amplitude: 0.02             # m, vertical bob of the gait

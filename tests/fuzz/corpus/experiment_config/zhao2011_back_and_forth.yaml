@@ -16,16 +16,17 @@ trajectory:
   z_far_m: 1.2                   # 120 cm
   frequency_hz: 2.0              # two cycles per second
 scene:
-  background: true
-  background_distance_m: 1.5     # colour-patterned plane behind the far end of the motion
-  background_seed: 1
-  background_patches: 150        # 10-50 cm rectangles: few hard edges (docs/zhao2011.md, demosaic fringes)
-  background_min_patch_m: 0.1
-  background_max_patch_m: 0.5
-  background_excluded_hue_half_width_deg: 40   # no background hue within 40 deg of red
+  background:
+    enabled: true
+    distance: 1.5     # colour-patterned plane behind the far end of the motion
+    seed: 1
+    patches: 150        # 10-50 cm rectangles: few hard edges (docs/zhao2011.md, demosaic fringes)
+    min_patch: 0.1
+    max_patch: 0.5
+    excluded_half_width_deg: 40   # no background hue within 40 deg of red
 camera:
-  frame_rate_hz: 500             # Zhao et al. III-B
-  exposure_s: 0.001              # not stated; 1 ms (half the frame period)
+  frame_rate: 500             # Zhao et al. III-B
+  exposure: 0.001              # not stated; 1 ms (half the frame period)
   white_level_dn: 220            # white surface at this exposure
   noise: true
   max_subsamples: 8              # motion-blur sub-exposures per frame

@@ -24,7 +24,7 @@ servo_latency_samples: 0
 operating_point_rad: 0.0
 vision:
   focal_length_m: 0.006          # 6.0 mm, camera 2, Zhao et al. III-A
-  pixel_pitch_m: 10.0e-6         # 10 um, configs/zhao2011/camera_head.yaml
+  pixel_pitch: 10.0e-6         # 10 um, configs/zhao2011/camera_head.yaml
   latency_frames: 1
 gaze:
   kp_rad_per_px: 0.0
