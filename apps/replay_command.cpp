@@ -25,7 +25,7 @@ void add_replay_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--salvage", *salvage, "Skip corrupt records (reported) instead of stopping at the first");
   cmd->callback([log, config, out, salvage, &exit_code] {
     model::io::check_output_file(*out);
-    const auto run = systems::load_hardware_run(*config);
+    const auto run = systems::load_loop_run(*config);
     const auto corrupt = *salvage ? hw::runlog::CorruptRecords::kSkip : hw::runlog::CorruptRecords::kStop;
     const auto result =
         hw::runlog::replay_run_log_file(*log, *run->diagram(), *out, hw::runlog::ReplayTiming::kLoggedCycles, corrupt);

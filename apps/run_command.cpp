@@ -33,7 +33,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"wall", "lockstep"}));
   const auto view = add_view_options(*cmd);
   cmd->callback([config, out, duration, clock, view, &exit_code] {
-    const auto run = systems::load_hardware_run(*config, systems::parse_run_clock(*clock));
+    const auto run = systems::load_loop_run(*config, systems::parse_run_clock(*clock));
     if (view->requested()) {
       view->apply(run->live_view_options());
       run->enable_live_view(true);

@@ -1,7 +1,8 @@
 // What `saccade run CONFIG.yaml` runs: a system's discrete blocks in the fixed-rate loop
 // (hw/fixed_rate_loop.hpp) against devices, real or simulated, configured by one YAML file
 // whose `run:` key names the kind. Like experiments, the whole file is read and checked
-// before anything moves.
+// before anything moves. (A LoopRun, not a "hardware run": with `sim:` devices and the
+// lockstep clock nothing in it is hardware, but it is always the fixed-rate loop.)
 #pragma once
 
 #include <filesystem>
@@ -17,9 +18,9 @@ namespace saccade::systems {
 
 /// A run serves a live view when asked (view::LiveViewRequest: `saccade run --view`, the
 /// config's `view:` keys; docs/live-view.md).
-class HardwareRun : public view::LiveViewRequest {
+class LoopRun : public view::LiveViewRequest {
  public:
-  virtual ~HardwareRun() = default;
+  virtual ~LoopRun() = default;
   /// Runs for `duration` seconds (the config's when empty), logging every cycle to run.log
   /// (crash-safe, hw/runlog/), then writes log.csv,
   /// loop_stats.json, summary.md and summary.json into `out_dir`. SIGINT/SIGTERM stop the
@@ -32,6 +33,6 @@ class HardwareRun : public view::LiveViewRequest {
 
 /// Reads the config for a loop on `clock` (run_clock.hpp: with kLockstep a config that names a
 /// real device is refused here). @throws model::config::ConfigError naming file and key.
-std::unique_ptr<HardwareRun> load_hardware_run(const std::string& config_path, RunClock clock = RunClock::kWall);
+std::unique_ptr<LoopRun> load_loop_run(const std::string& config_path, RunClock clock = RunClock::kWall);
 
 }  // namespace saccade::systems

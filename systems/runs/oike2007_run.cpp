@@ -83,6 +83,7 @@
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
+#include "systems/runs/serve_loop_view.hpp"
 #include "systems/runs/supervised_loop.hpp"
 #include "systems/summary.hpp"
 
@@ -99,7 +100,7 @@ constexpr std::array<const char*, 2> kSide = {"left", "right"};
 constexpr std::array<const char*, 2> kUnit = {"ptu_left", "ptu_right"};
 
 /// Preallocated per-cycle rows, and the atomics the status line reads.
-class TrackingLog final : public hw::CycleObserver {
+class OikeCycleLog final : public hw::CycleObserver {
  public:
   struct Row {
     double t, scene_t;
@@ -111,7 +112,7 @@ class TrackingLog final : public hw::CycleObserver {
     double weight, constrained, max_skew, stale, wake, exec;
     double lost;  ///< the lost-target rule's state: 0 tracking, 1 LOST
   };
-  TrackingLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
+  OikeCycleLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
               hw::Nanoseconds period, std::shared_ptr<const hw::sim::SimulatedWorld> world)
       : centre_{d.output_locator("tracker.centre_left"), d.output_locator("tracker.centre_right")},
         reliability_(d.output_locator("tracker.reliability")),
@@ -225,7 +226,7 @@ class LoopClockDevice final : public hw::LoopDevice {
   int now_ = 0;
 };
 
-class Oike2007HardwareRun final : public HardwareRun {
+class Oike2007HardwareRun final : public LoopRun {
  public:
   Oike2007HardwareRun(const ConfigNode& root, RunClock clock)
       : clock_(clock),
@@ -395,9 +396,9 @@ class Oike2007HardwareRun final : public HardwareRun {
     devices.insert(devices.end(), lens_devices.begin(), lens_devices.end());
     SupervisedLoop supervised(diagram, devices, clock, loop_, safety_);
     const safety::SafetySupervisor& supervisor = supervised.supervisor();
-    TrackingLog log(loop_.cycles_for(seconds), *diagram, *cams, *units[0],
+    OikeCycleLog log(loop_.cycles_for(seconds), *diagram, *cams, *units[0],
                     supervised.loop().period(), world);
-    supervised.serve_view(live_view(), "Oike et al. 2007: binocular K-means tracking (saccade run)",
+    view::serve_loop_view(supervised, live_view(), "Oike et al. 2007: binocular K-means tracking (saccade run)",
                           std::make_unique<oike::OikeLiveView>(*diagram, oike::oike_tracker_params(system_, method_)));
     supervised.start("oike2007: cannot start", out);
     RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
@@ -487,7 +488,7 @@ class Oike2007HardwareRun final : public HardwareRun {
   // The run as the simulation records it (oike2007::OikeRun), from the world's truth: the
   // units' true angles (as the simulation's plant angles), the trackers' centres, the angle
   // offsets s, the held focal length and the target's true pixel.
-  [[nodiscard]] oike::OikeRun ground_truth_run(const TrackingLog& log) const {
+  [[nodiscard]] oike::OikeRun ground_truth_run(const OikeCycleLog& log) const {
     oike::OikeRun run;
     const double f = system_.zoom.initial_focal_length;
     for (const auto& r : log.rows()) {
@@ -506,7 +507,7 @@ class Oike2007HardwareRun final : public HardwareRun {
   // central third of both (oike::in_image, in_central_third: the simulation's rule), and held_s, the
   // scene time of the first cycle at which it was outside either image (the run's length if
   // never).
-  [[nodiscard]] nlohmann::json ground_truth_figures(const TrackingLog& log, double seconds) const {
+  [[nodiscard]] nlohmann::json ground_truth_figures(const OikeCycleLog& log, double seconds) const {
     long long in_left = 0, in_right = 0, in_both = 0, central = 0;
     double held = seconds;
     bool lost = false;
@@ -528,7 +529,7 @@ class Oike2007HardwareRun final : public HardwareRun {
             {"kept_in_view", !lost}};
   }
 
-  static void write_log_csv(const std::filesystem::path& out, const TrackingLog& log) {
+  static void write_log_csv(const std::filesystem::path& out, const OikeCycleLog& log) {
     std::string csv =
         "t,scene_time,angle_left_pan,angle_left_tilt,angle_right_pan,angle_right_tilt,command_left_pan,command_left_tilt,"
         "command_right_pan,command_right_tilt,centre_left_u,centre_left_v,centre_right_u,centre_right_v,reliability_left,"
@@ -615,6 +616,6 @@ class Oike2007HardwareRun final : public HardwareRun {
 
 }  // namespace
 
-std::unique_ptr<HardwareRun> make_oike2007_run(const ConfigNode& root, RunClock clock) { return std::make_unique<Oike2007HardwareRun>(root, clock); }
+std::unique_ptr<LoopRun> make_oike2007_run(const ConfigNode& root, RunClock clock) { return std::make_unique<Oike2007HardwareRun>(root, clock); }
 
 }  // namespace saccade::systems

@@ -91,7 +91,7 @@ class GazeLog final : public hw::CycleObserver {
   std::vector<Row> rows_;
 };
 
-class PanTiltVelocityRun final : public HardwareRun {
+class PanTiltVelocityRun final : public LoopRun {
  public:
   PanTiltVelocityRun(const ConfigNode& root, RunClock clock)
       : clock_(clock),
@@ -188,7 +188,7 @@ class PanTiltVelocityRun final : public HardwareRun {
 
 }  // namespace
 
-std::unique_ptr<HardwareRun> make_pan_tilt_velocity_run(const ConfigNode& root, RunClock clock) {
+std::unique_ptr<LoopRun> make_pan_tilt_velocity_run(const ConfigNode& root, RunClock clock) {
   return std::make_unique<PanTiltVelocityRun>(root, clock);
 }
 

@@ -8,9 +8,9 @@
 
 namespace saccade::systems {
 
-std::unique_ptr<HardwareRun> make_servo_step_run(const model::config::ConfigNode& root, RunClock clock);
-std::unique_ptr<HardwareRun> make_pan_tilt_velocity_run(const model::config::ConfigNode& root, RunClock clock);
-std::unique_ptr<HardwareRun> make_zhao2011_run(const model::config::ConfigNode& root, RunClock clock);
-std::unique_ptr<HardwareRun> make_oike2007_run(const model::config::ConfigNode& root, RunClock clock);
+std::unique_ptr<LoopRun> make_servo_step_run(const model::config::ConfigNode& root, RunClock clock);
+std::unique_ptr<LoopRun> make_pan_tilt_velocity_run(const model::config::ConfigNode& root, RunClock clock);
+std::unique_ptr<LoopRun> make_zhao2011_run(const model::config::ConfigNode& root, RunClock clock);
+std::unique_ptr<LoopRun> make_oike2007_run(const model::config::ConfigNode& root, RunClock clock);
 
 }  // namespace saccade::systems

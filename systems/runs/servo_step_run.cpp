@@ -66,7 +66,7 @@ class StepLog final : public hw::CycleObserver {
   std::vector<Row> rows_;
 };
 
-class ServoStepRun final : public HardwareRun {
+class ServoStepRun final : public LoopRun {
  public:
   ServoStepRun(const ConfigNode& root, RunClock clock)
       : clock_(clock),
@@ -156,6 +156,6 @@ class ServoStepRun final : public HardwareRun {
 
 }  // namespace
 
-std::unique_ptr<HardwareRun> make_servo_step_run(const ConfigNode& root, RunClock clock) { return std::make_unique<ServoStepRun>(root, clock); }
+std::unique_ptr<LoopRun> make_servo_step_run(const ConfigNode& root, RunClock clock) { return std::make_unique<ServoStepRun>(root, clock); }
 
 }  // namespace saccade::systems

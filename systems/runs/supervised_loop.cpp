@@ -28,21 +28,21 @@ SerialOpenCvScope::SerialOpenCvScope(bool serial) : saved_(cv::getNumThreads()) 
 
 SerialOpenCvScope::~SerialOpenCvScope() { cv::setNumThreads(saved_); }
 
-/// Forwards each cycle to the kind's log, to run.log and to the live view (if any).
-class SupervisedLoop::BothObservers final : public hw::CycleObserver {
+/// Forwards each cycle to the kind's log, to run.log and to the watchers.
+class SupervisedLoop::AllObservers final : public hw::CycleObserver {
  public:
-  BothObservers(hw::CycleObserver& kind, hw::CycleObserver& run_log, hw::CycleObserver* view)
-      : kind_(kind), run_log_(run_log), view_(view) {}
+  AllObservers(hw::CycleObserver& kind, hw::CycleObserver& run_log, const std::vector<std::unique_ptr<RunWatcher>>& watchers)
+      : kind_(kind), run_log_(run_log), watchers_(watchers) {}
   void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx, const std::vector<hw::LoopDevice*>& d) noexcept override {
     kind_.on_cycle(r, ctx, d);
     run_log_.on_cycle(r, ctx, d);
-    if (view_) view_->on_cycle(r, ctx, d);
+    for (const auto& w : watchers_) w->on_cycle(r, ctx, d);
   }
 
  private:
   hw::CycleObserver& kind_;
   hw::CycleObserver& run_log_;
-  hw::CycleObserver* view_;
+  const std::vector<std::unique_ptr<RunWatcher>>& watchers_;
 };
 
 SupervisedLoop::SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<hw::LoopDevice*> devices,
@@ -69,17 +69,14 @@ void SupervisedLoop::start(const std::string& what, const std::filesystem::path&
   run_log_ = std::make_unique<hw::runlog::LoopRunLog>((out_dir / "run.log").string(), loop_.diagram());
 }
 
-void SupervisedLoop::serve_view(const std::optional<view::LiveViewOptions>& options, std::string title,
-                                std::unique_ptr<view::LiveViewSource> source) {
-  if (!options) return;
-  view_source_ = std::move(source);
-  view_ = std::make_unique<view::LoopViewObserver>(*options, std::move(title), loop_.devices(), loop_.period(), *view_source_,
-                                                   supervisor_);
+void SupervisedLoop::watch(std::unique_ptr<RunWatcher> watcher) {
+  if (!watcher) throw std::invalid_argument("SupervisedLoop::watch: null watcher");
+  watchers_.push_back(std::move(watcher));
 }
 
 hw::LoopResult SupervisedLoop::run_for(double seconds, hw::CycleObserver& observer) {
   if (!run_log_) throw std::logic_error("SupervisedLoop::run_for before start()");
-  observers_ = std::make_unique<BothObservers>(observer, *run_log_, view_.get());
+  observers_ = std::make_unique<AllObservers>(observer, *run_log_, watchers_);
   loop_.set_observer(observers_.get());
   const long long slots = loop_.slots_for(seconds);
   hw::LoopResult result = loop_.run(slots);
@@ -108,15 +105,7 @@ hw::LoopResult SupervisedLoop::run_for(double seconds, hw::CycleObserver& observ
   if (supervisor_ && result.safe_stop() && result.reason != hw::StopReason::kGuard) {
     supervisor_->latch(fmt::format("{}{}{}", result.device, result.device.empty() ? "" : ": ", result.message));
   }
-  if (view_) {
-    if (result.safe_stop()) {
-      view_->view().finish(view::ViewState::kFault,
-                           fmt::format("safe stop ({}): {}{}{}", hw::to_string(result.reason), result.device,
-                                       result.device.empty() ? "" : ": ", result.message));
-    } else {
-      view_->view().finish(view::ViewState::kEnded, std::string(hw::to_string(result.reason)));
-    }
-  }
+  for (const auto& w : watchers_) w->on_run_end(result);
   return result;
 }
 

@@ -7,8 +7,8 @@
 //     moved, and the crash-safe run.log (hw/runlog/) opened only once every device is active,
 //     so a missing run.log shows that no cycle, hence no command, ran;
 //   - every executed cycle handed to the kind's own per-cycle log and to run.log;
-//   - with `--view`, the live view (view/loop_view_observer.hpp: the system's LiveViewSource,
-//     the units, the loop timing and the supervisor's state) published from the loop thread;
+//   - watchers besides those logs (RunWatcher: the live view of `--view`,
+//     view/serve_loop_view.hpp), which see every cycle and the run's end;
 //   - the common outputs: loop_stats.json, the supervisor's figures for summary.json, and the
 //     verdict (a latched fault printed, a safe stop thrown) after the kind has written its own;
 //   - with `safety.recovery` (hw/safety/recovery_policy.hpp), the restart after a safe stop
@@ -31,9 +31,6 @@
 #include "hw/runlog/loop_run_log.hpp"
 #include "hw/safety/safety_supervisor.hpp"
 #include "hw/signal_stop.hpp"
-#include "view/live_view_options.hpp"
-#include "view/live_view_source.hpp"
-#include "view/loop_view_observer.hpp"
 
 namespace saccade::systems {
 
@@ -56,6 +53,14 @@ class SerialOpenCvScope {
   int saved_;
 };
 
+/// Watches a supervised run besides the kind's log and run.log (the live view): every executed
+/// cycle (on the loop thread, under CycleObserver's rules), then the run's end.
+class RunWatcher : public hw::CycleObserver {
+ public:
+  /// After the run's last part (a recovery's restarts included), with its result.
+  virtual void on_run_end(const hw::LoopResult& result) = 0;
+};
+
 class SupervisedLoop {
  public:
   /// `devices` in loop order (not owned; they must outlive this). Without `safety` the loop
@@ -70,12 +75,8 @@ class SupervisedLoop {
   /// @throws std::runtime_error "<what>: <the device's error> (nothing was moved)".
   void start(const std::string& what, const std::filesystem::path& out_dir);
 
-  /// With `options` (saccade run --view), serves a live view of the run from here on: the
-  /// units, the loop timing, `source`'s series, frames and overlay, and the supervisor's
-  /// state. Without, does nothing. Call before run_for().
-  /// @throws std::runtime_error if the view's address cannot be bound.
-  void serve_view(const std::optional<view::LiveViewOptions>& options, std::string title,
-                  std::unique_ptr<view::LiveViewSource> source);
+  /// Adds a watcher of the runs from here on (owned). Call before run_for().
+  void watch(std::unique_ptr<RunWatcher> watcher);
 
   /// Runs for `seconds` (after start()); `observer` and run.log see every executed cycle. A
   /// safe stop by a device (not the supervisor's own trip) is latched in the supervisor too,
@@ -87,6 +88,8 @@ class SupervisedLoop {
   [[nodiscard]] const hw::FixedRateLoop& loop() const { return loop_; }
   /// @throws std::logic_error if the loop runs without a supervisor.
   [[nodiscard]] const hw::safety::SafetySupervisor& supervisor() const;
+  /// The supervisor, or nullptr when the loop runs without one.
+  [[nodiscard]] const hw::safety::SafetySupervisor* supervisor_if_any() const { return supervisor_; }
   [[nodiscard]] long long run_log_records() const { return run_log_ ? run_log_->records() : 0; }
 
   /// Writes `out_dir`/loop_stats.json and prints the loop statistics.
@@ -101,7 +104,7 @@ class SupervisedLoop {
   void finish(const hw::LoopResult& result) const;
 
  private:
-  class BothObservers;
+  class AllObservers;
   /// A safe stop after a lost link, and what the recovery did about it.
   struct RecoveryEvent {
     double t = 0.0;  ///< nominal t_k of the stop [s]
@@ -120,9 +123,8 @@ class SupervisedLoop {
   hw::FixedRateLoop loop_;
   hw::safety::SafetySupervisor* supervisor_ = nullptr;  // owned by loop_
   std::unique_ptr<hw::runlog::LoopRunLog> run_log_;
-  std::unique_ptr<BothObservers> observers_;
-  std::unique_ptr<view::LiveViewSource> view_source_;
-  std::unique_ptr<view::LoopViewObserver> view_;
+  std::unique_ptr<AllObservers> observers_;
+  std::vector<std::unique_ptr<RunWatcher>> watchers_;
 
   hw::safety::RecoveryPolicy recovery_;
   std::vector<RecoveryEvent> events_;

@@ -59,6 +59,7 @@
 #include "systems/runs/run_kinds.hpp"
 #include "systems/runs/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
+#include "systems/runs/serve_loop_view.hpp"
 #include "systems/runs/supervised_loop.hpp"
 #include "systems/summary.hpp"
 #include "systems/zhao2011/zhao2011_definition.hpp"
@@ -76,12 +77,12 @@ using zhao2011::kCameraSetDevice;
 using zhao2011::kPanTiltDevice;
 
 /// Preallocated per-cycle rows, and the atomics the status line reads.
-class TrackingLog final : public hw::CycleObserver {
+class ZhaoCycleLog final : public hw::CycleObserver {
  public:
   struct Row {
     double t, angle_pan, angle_tilt, command_pan, command_tilt, x, y, z, camera, valid, max_skew, stale, wake, exec, lost;
   };
-  TrackingLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
+  ZhaoCycleLog(size_t capacity, const model::Diagram& d, const hw::LoopDevice& cams, const hw::LoopDevice& unit,
               hw::Nanoseconds period)
       : position_(d.output_locator("stereo.position")),
         camera_(d.output_locator("stereo.camera")),
@@ -192,7 +193,7 @@ class BothRecords final : public hw::CycleObserver {
   hw::CycleObserver& b_;
 };
 
-class Zhao2011HardwareRun final : public HardwareRun {
+class Zhao2011HardwareRun final : public LoopRun {
  public:
   Zhao2011HardwareRun(const ConfigNode& root, RunClock clock)
       : clock_(clock),
@@ -283,10 +284,10 @@ class Zhao2011HardwareRun final : public HardwareRun {
     SupervisedLoop supervised(diagram, {cams.get(), unit.get()}, clock, loop_, safety_);
     const safety::SafetySupervisor& supervisor = supervised.supervisor();
     const size_t capacity = loop_.cycles_for(seconds);
-    TrackingLog log(capacity, *diagram, *cams, *unit, supervised.loop().period());
+    ZhaoCycleLog log(capacity, *diagram, *cams, *unit, supervised.loop().period());
     MetricsRecord record(capacity, *diagram, world);
     BothRecords both(log, record);
-    supervised.serve_view(live_view(), "Zhao et al. 2011: four-camera head (saccade run)",
+    view::serve_loop_view(supervised, live_view(), "Zhao et al. 2011: four-camera head (saccade run)",
                           std::make_unique<zhao2011::ZhaoLiveView>(*diagram, system_.vision.pattern));
     supervised.start("zhao2011: cannot start", out);
     RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
@@ -395,6 +396,6 @@ class Zhao2011HardwareRun final : public HardwareRun {
 
 }  // namespace
 
-std::unique_ptr<HardwareRun> make_zhao2011_run(const ConfigNode& root, RunClock clock) { return std::make_unique<Zhao2011HardwareRun>(root, clock); }
+std::unique_ptr<LoopRun> make_zhao2011_run(const ConfigNode& root, RunClock clock) { return std::make_unique<Zhao2011HardwareRun>(root, clock); }
 
 }  // namespace saccade::systems

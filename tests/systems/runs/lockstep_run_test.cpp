@@ -22,7 +22,7 @@ const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
 
 std::string refusal(const std::string& path) {
   try {
-    (void)load_hardware_run(path, RunClock::kLockstep);
+    (void)load_loop_run(path, RunClock::kLockstep);
   } catch (const model::config::ConfigError& e) {
     return e.what();
   }
@@ -52,9 +52,9 @@ TEST(LockstepRun, ConfigsNamingRealDevicesAreRefusedNamingTheDevice) {
   EXPECT_NE(unit.find("names the real device 'ptu:/dev/ttyUSB1'"), std::string::npos) << unit;
   // The shipped simulated-hardware configs are accepted in lockstep.
   for (const char* name : {"oike2007_sim.yaml", "zhao2011_sim.yaml"}) {
-    EXPECT_NO_THROW((void)load_hardware_run(hw + name, RunClock::kLockstep)) << name;
+    EXPECT_NO_THROW((void)load_loop_run(hw + name, RunClock::kLockstep)) << name;
   }
-  EXPECT_NO_THROW((void)load_hardware_run(kSrc + "/configs/run/pan_step_sim.yaml", RunClock::kLockstep));
+  EXPECT_NO_THROW((void)load_loop_run(kSrc + "/configs/run/pan_step_sim.yaml", RunClock::kLockstep));
 }
 
 // A short Oike run in lockstep (the shipped config, cheap renders as in oike2007_run_test),
@@ -71,7 +71,7 @@ TEST(LockstepRun, SameConfigSameRunTwice) {
   std::ofstream(dir / "run.yaml") << text;
   for (const char* out : {"a", "b"}) {
     std::filesystem::create_directories(dir / out);
-    load_hardware_run((dir / "run.yaml").string(), RunClock::kLockstep)->run(dir / out, 0.5);
+    load_loop_run((dir / "run.yaml").string(), RunClock::kLockstep)->run(dir / out, 0.5);
   }
   const std::string a = testing::read_text(dir / "a" / "log.csv"), b = testing::read_text(dir / "b" / "log.csv");
   ASSERT_FALSE(a.empty());

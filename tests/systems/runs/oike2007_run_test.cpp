@@ -58,7 +58,7 @@ Eigen::Vector2d project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& centr
 
 TEST(Oike2007Run, ShippedConfigsLoad) {
   for (const char* name : {"oike2007_sim.yaml", "oike2007.yaml"}) {
-    EXPECT_NO_THROW(load_hardware_run(kHw + name)) << name;
+    EXPECT_NO_THROW(load_loop_run(kHw + name)) << name;
   }
 }
 
@@ -78,7 +78,7 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
       std::regex_replace(shipped("oike2007_sim.yaml"), std::regex(kSrc + "/configs/oike2007/pendulum.yaml"), (dir / "pendulum.yaml").string());
   text = std::regex_replace(text, std::regex("timeout: 0\\.5 "), "timeout: 5.0 ");
   ASSERT_NE(text.find("timeout: 5.0"), std::string::npos);
-  const auto run = load_hardware_run(write_config(dir, text).string());
+  const auto run = load_loop_run(write_config(dir, text).string());
   ASSERT_NO_THROW(run->run(dir, 2.0));
   for (const char* f : {"log.csv", "loop_stats.json", "summary.json", "run.log"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
@@ -162,7 +162,7 @@ TEST(Oike2007Run, MissingCameraFileIsNamedAndNothingMoves) {
   const auto dir = scratch("missing_camera");
   const std::string text = std::regex_replace(shipped("oike2007_sim.yaml"), std::regex("uri: \"sim:left\""),
                                               "uri: \"file:/nonexistent/saccade_left.avi\"");
-  const auto run = load_hardware_run(write_config(dir, text).string());
+  const auto run = load_loop_run(write_config(dir, text).string());
   try {
     run->run(dir, 0.5);
     FAIL() << "must throw";
@@ -193,7 +193,7 @@ TEST(Oike2007Run, MissingPtuPortIsNamedAndNothingMoves) {
   text = std::regex_replace(text, std::regex("ptu:/dev/ttyUSB0\\?baud=38400"), "devsim+ptu:");
   text = std::regex_replace(text, std::regex("ptu:/dev/ttyUSB1"), "ptu:/dev/saccade_no_such_tty");
   text = std::regex_replace(text, std::regex("  realtime:\\n    fifo_priority: 80\\n    lock_memory: true\\n"), "");
-  const auto run = load_hardware_run(write_config(dir, text).string());
+  const auto run = load_loop_run(write_config(dir, text).string());
   try {
     run->run(dir, 0.5);
     FAIL() << "must throw";
@@ -213,7 +213,7 @@ TEST(Oike2007Run, ConfigErrorsNameTheKeyAndFile) {
   auto expect_key = [&](const std::string& text, const std::string& key, const std::string& part) {
     const auto path = write_config(dir, text);
     try {
-      (void)load_hardware_run(path.string());
+      (void)load_loop_run(path.string());
       ADD_FAILURE() << "must throw for " << key;
     } catch (const model::config::ConfigError& e) {
       const std::string m = e.what();
@@ -264,7 +264,7 @@ TEST(Oike2007Run, SimulatedAndHardwareDiagramsShareTheControllerWiring) {
   const auto config = oike2007::OikeSystemConfig::from_yaml(doc.root());
   const auto scene = oike2007::OikeScene::from_yaml(doc.root().child("scene"), 1.0);
   const auto sim = oike2007::build_oike_diagram(config, scene, estimation::kmeans::CouplingMethod::kRelativeReliability).diagram;
-  const auto hw = load_hardware_run(kHw + "oike2007_sim.yaml")->diagram();
+  const auto hw = load_loop_run(kHw + "oike2007_sim.yaml")->diagram();
 
   const std::set<std::string> controller = {"tracker",       "angle_left",    "angle_right",    "pid_left_pan", "pid_left_tilt",
                                             "pid_right_pan", "pid_right_tilt", "mux_left",       "mux_right",

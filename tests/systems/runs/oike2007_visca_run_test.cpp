@@ -25,7 +25,7 @@ const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
 
 TEST(Oike2007ViscaRun, ShippedConfigsLoad) {
   for (const char* name : {"oike2007_visca_sim.yaml", "oike2007_visca.yaml"}) {
-    EXPECT_NO_THROW(load_hardware_run(kSrc + "/configs/hw/" + name)) << name;
+    EXPECT_NO_THROW(load_loop_run(kSrc + "/configs/hw/" + name)) << name;
   }
 }
 
@@ -49,7 +49,7 @@ std::filesystem::path visca_sim_config(const std::filesystem::path& dir, bool ip
 
 // Runs the config of visca_sim_config for `seconds` on `clock` into `dir` and returns summary.json.
 nlohmann::json run_visca_sim(const std::filesystem::path& dir, RunClock clock, bool ip = false, double seconds = 2.0) {
-  const auto run = load_hardware_run(visca_sim_config(dir, ip, clock).string(), clock);
+  const auto run = load_loop_run(visca_sim_config(dir, ip, clock).string(), clock);
   EXPECT_NO_THROW(run->run(dir, seconds));
   const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
   EXPECT_EQ(summary["stop_reason"], "completed") << summary.dump();
@@ -68,14 +68,14 @@ TEST(Oike2007ViscaRun, LockstepRefusesARealZoomFocusUnit) {
   std::ofstream(dir / "run.yaml") << text;
   std::string what;
   try {
-    (void)load_hardware_run((dir / "run.yaml").string(), RunClock::kLockstep);
+    (void)load_loop_run((dir / "run.yaml").string(), RunClock::kLockstep);
   } catch (const model::config::ConfigError& e) {
     what = e.what();
   }
   EXPECT_NE(what.find("run.yaml"), std::string::npos) << what;
   EXPECT_NE(what.find("zoom_focus.right"), std::string::npos) << what;
   EXPECT_NE(what.find("names the real device 'visca-ip:192.0.2.1:52381'"), std::string::npos) << what;
-  EXPECT_NO_THROW((void)load_hardware_run((dir / "run.yaml").string(), RunClock::kWall));
+  EXPECT_NO_THROW((void)load_loop_run((dir / "run.yaml").string(), RunClock::kWall));
   std::filesystem::remove_all(dir);
 }
 

@@ -121,7 +121,7 @@ TEST(PanTiltVelocityRun, PtuSimulatorSineEndsHaltedInsideTheLimits) {
   devsim::PtuSimulator sim;
   const auto dir = scratch("ptu_run");
   std::ofstream(dir / "ptu.yaml") << config_text("ptu:" + sim.port(), 0.02, 0.15, 0.1, 0.8, 1.5, 0.3, 0.5);
-  const auto run = load_hardware_run((dir / "ptu.yaml").string());
+  const auto run = load_loop_run((dir / "ptu.yaml").string());
   run->run(dir, 1.0);
   check_run(dir, 0.15, 0.1, 0.8, 0.03);
   EXPECT_GE(sim.halts(), 1);
@@ -134,7 +134,7 @@ TEST(PanTiltVelocityRun, DynamixelSimulatorSineEndsHaltedInsideTheLimits) {
   const auto dir = scratch("dxl_run");
   std::ofstream(dir / "dxl.yaml") << config_text("dynamixel:" + sim.port() + "?baud=57600&ids=1,2&watchdog_ms=2540&timeout_ms=500", 0.005, 0.3,
                                                  0.2, 2.0, 10.0, 0.6, 1.0);
-  const auto run = load_hardware_run((dir / "dxl.yaml").string());
+  const auto run = load_loop_run((dir / "dxl.yaml").string());
   run->run(dir, 1.0);
   check_run(dir, 0.3, 0.2, 2.0, 0.03);
   EXPECT_EQ(sim.table_u32(1, 104), 0u) << "goal velocity 0 at the end";
@@ -150,7 +150,7 @@ TEST(PanTiltVelocityRun, SupervisorTripIsASafeStopReportedAsALatchedFault) {
   devsim::PtuSimulator sim;
   const auto dir = scratch("ptu_trip");
   std::ofstream(dir / "trip.yaml") << config_text("ptu:" + sim.port(), 0.02, 0.5, 0.5, 0.8, 100.0, 0.3, 0.5, "trip");
-  const auto run = load_hardware_run((dir / "trip.yaml").string());
+  const auto run = load_loop_run((dir / "trip.yaml").string());
   try {
     run->run(dir, 1.0);
     FAIL() << "must throw";
@@ -170,7 +170,7 @@ TEST(PanTiltVelocityRun, SupervisorTripIsASafeStopReportedAsALatchedFault) {
 TEST(PanTiltVelocityRun, MissingDeviceIsNamedAndNothingMoves) {
   const auto dir = scratch("missing");
   std::ofstream(dir / "missing.yaml") << config_text("ptu:/dev/saccade-no-such-port?baud=38400", 0.02, 0.15, 0.1, 0.8, 1.5, 0.3, 0.5);
-  const auto run = load_hardware_run((dir / "missing.yaml").string());
+  const auto run = load_loop_run((dir / "missing.yaml").string());
   try {
     run->run(dir, 1.0);
     FAIL() << "must throw";
@@ -187,7 +187,7 @@ TEST(PanTiltVelocityRun, MissingDeviceIsNamedAndNothingMoves) {
 
 TEST(PanTiltVelocityRun, ShippedConfigsLoad) {
   for (const char* name : {"ptu_sine.yaml", "dynamixel_sine.yaml"}) {
-    EXPECT_NO_THROW(load_hardware_run(std::string(SACCADE_SOURCE_DIR) + "/configs/hw/" + name)) << name;
+    EXPECT_NO_THROW(load_loop_run(std::string(SACCADE_SOURCE_DIR) + "/configs/hw/" + name)) << name;
   }
 }
 
@@ -195,7 +195,7 @@ TEST(PanTiltVelocityRun, BadUriIsReportedBeforeAnythingOpens) {
   const auto dir = scratch("bad_uri");
   std::ofstream(dir / "bad.yaml") << config_text("ptu:/dev/ttyUSB0?baud=38400&speed=3", 0.02, 0.15, 0.1, 0.8, 1.5, 0.3, 0.5);
   try {
-    load_hardware_run((dir / "bad.yaml").string());
+    load_loop_run((dir / "bad.yaml").string());
     FAIL() << "must throw";
   } catch (const model::config::ConfigError& e) {
     const std::string m = e.what();

@@ -34,7 +34,7 @@ std::string sim_config_with(const std::string& cameras) {
 
 TEST(Zhao2011Run, ShippedConfigsLoad) {
   for (const char* name : {"zhao2011_sim.yaml", "zhao2011_sim_fast_servo.yaml", "zhao2011.yaml"}) {
-    EXPECT_NO_THROW(load_hardware_run(kHw + name)) << name;
+    EXPECT_NO_THROW(load_loop_run(kHw + name)) << name;
   }
 }
 
@@ -50,7 +50,7 @@ TEST(Zhao2011Run, SimulatedHardwareRunCompletesInsideTheLimits) {
   text = std::regex_replace(text, std::regex("watchdog_ms=100"), "watchdog_ms=2540&timeout_ms=500");
   ASSERT_NE(text.find("watchdog_ms=2540"), std::string::npos);
   std::ofstream(dir / "run.yaml") << text;
-  const auto run = load_hardware_run((dir / "run.yaml").string());
+  const auto run = load_loop_run((dir / "run.yaml").string());
   ASSERT_NO_THROW(run->run(dir, 0.5));
   ASSERT_TRUE(std::filesystem::exists(dir / "log.csv"));
   ASSERT_TRUE(std::filesystem::exists(dir / "loop_stats.json"));
@@ -86,7 +86,7 @@ TEST(Zhao2011Run, MissingCameraIsNamedAndNothingMoves) {
       "cameras:\n  - {name: cam1, uri: \"sim:cam1\"}\n  - {name: cam2, uri: \"sim:cam2\"}\n"
       "  - {name: cam3, uri: \"file:/nonexistent/saccade_clip.avi\"}\n  - {name: cam4, uri: \"sim:cam4\"}\n";
   std::ofstream(dir / "missing.yaml") << sim_config_with(cams);
-  const auto run = load_hardware_run((dir / "missing.yaml").string());
+  const auto run = load_loop_run((dir / "missing.yaml").string());
   try {
     run->run(dir, 0.2);
     FAIL() << "must throw";
@@ -106,7 +106,7 @@ TEST(Zhao2011Run, ConfigErrorsNameTheKey) {
   auto expect_key = [&](const std::string& text, const std::string& key, const std::string& part) {
     std::ofstream(dir / "bad.yaml") << text;
     try {
-      (void)load_hardware_run((dir / "bad.yaml").string());
+      (void)load_loop_run((dir / "bad.yaml").string());
       ADD_FAILURE() << "must throw for " << key;
     } catch (const model::config::ConfigError& e) {
       const std::string m = e.what();

@@ -48,8 +48,8 @@ TEST(ServoStepSystem, BothExecutorsRunExactlyTheHandListedController) {
   EXPECT_EQ(testing::check_controller(*sim, hand_controller(), {"motor", "load"}),
             (std::map<std::string, std::string>{{"servo.angle", "motor.angle"}}));
   EXPECT_TRUE(typeid(sim->block(sim->block_index("motor"))) == typeid(model::plants::DcMotorAxis));
-  // The run's diagram is the one its HardwareRun hands the loop (and `saccade replay`).
-  const auto run = load_hardware_run(kConfigs + "run/pan_step_sim.yaml");
+  // The run's diagram is the one its LoopRun hands the loop (and `saccade replay`).
+  const auto run = load_loop_run(kConfigs + "run/pan_step_sim.yaml");
   const auto hw = run->diagram();
   EXPECT_EQ(testing::check_controller(*hw, hand_controller(), {"load"}),
             (std::map<std::string, std::string>{{"servo.angle", "exported:angle"}}));
@@ -72,7 +72,7 @@ TEST(ServoStepSystem, LockstepRunMatchesSimulateSampleBySample) {
   std::filesystem::create_directories(dir / "A");
   std::filesystem::create_directories(dir / "B");
   make_step_response_experiment(doc.root())->run(dir / "A");
-  load_hardware_run(kConfigs + "run/pan_step_sim.yaml", RunClock::kLockstep)->run(dir / "B", 0.15);
+  load_loop_run(kConfigs + "run/pan_step_sim.yaml", RunClock::kLockstep)->run(dir / "B", 0.15);
   const auto a = testing::read_csv_columns(dir / "A" / "log.csv");
   const auto b = testing::read_csv_columns(dir / "B" / "log.csv");
   for (const std::string& column : step::servo_step_log_columns()) {

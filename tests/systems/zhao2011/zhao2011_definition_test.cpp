@@ -88,7 +88,7 @@ TEST(Zhao2011Definition, SimulateRunsExactlyTheHandListedControllerInItsSimulati
 
 TEST(Zhao2011Definition, RunRunsExactlyTheHandListedControllerInItsHardwareBoundary) {
   for (const char* name : {"zhao2011_sim.yaml", "zhao2011_sim_fast_servo.yaml", "zhao2011.yaml"}) {
-    const auto run = load_hardware_run(kConfigs + "hw/" + name);
+    const auto run = load_loop_run(kConfigs + "hw/" + name);
     const auto d = run->diagram();
     const auto sources = testing::check_controller(*d, hand_controller(), {});
     EXPECT_EQ(sources, (std::map<std::string, std::string>{{"vision.frame_1", "exported:cam1"},
@@ -116,7 +116,7 @@ TEST(Zhao2011Definition, BothExecutorsStartFromTheSameReference) {
   EXPECT_NEAR(start_angles(c)[1], 0.0, 1e-12);
   EXPECT_EQ(controller_options(c).initial_reference, start_angles(c));
   EXPECT_TRUE(controller_options(c).use_prediction);
-  const auto run = load_hardware_run(kConfigs + "hw/zhao2011_sim.yaml");
+  const auto run = load_loop_run(kConfigs + "hw/zhao2011_sim.yaml");
   const auto d = run->diagram();
   const model::DiagramContext ctx = d->create_context();
   const Eigen::VectorXd& held = ctx.state(d->block_index("controller")).xd;

@@ -68,7 +68,7 @@ struct Comparison {
 
 // Runs both and compares what both record: the angles at every cycle, and the summaries.
 Comparison compare(const std::filesystem::path& dir) {
-  load_hardware_run((dir / "run.yaml").string(), RunClock::kLockstep)->run(dir, kDuration);
+  load_loop_run((dir / "run.yaml").string(), RunClock::kLockstep)->run(dir, kDuration);
   const Zhao2011Config c = scene_config(dir);
   const Zhao2011Run sim = run_zhao2011(c, controller_options(c).use_prediction, false, "test");
   Comparison out;
