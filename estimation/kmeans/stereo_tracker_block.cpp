@@ -12,14 +12,6 @@
 
 namespace saccade::estimation::kmeans {
 
-std::optional<model::optics::CameraView> StereoCameraGeometry::view(double focal_length, double pan,
-                                                                     double tilt) const noexcept {
-  const model::optics::CameraIntrinsics& reference = intrinsics();
-  auto zoomed = reference.try_scaled_focal_length(focal_length / reference_focal_length);
-  if (!zoomed) return std::nullopt;
-  return model::optics::CameraView{*zoomed, unit->X_WC(camera_number, pan, tilt)};
-}
-
 KMeansTrackerParams kmeans_tracker_params_from_yaml(const model::config::ConfigNode& node) {
   KMeansTrackerParams p;
   p.non_target_centres = node.get_or("non_target_centres", p.non_target_centres);

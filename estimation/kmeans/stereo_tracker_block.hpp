@@ -22,6 +22,7 @@
 #include "model/config/yaml_config.hpp"
 #include "model/optics/camera_head.hpp"
 #include "model/optics/epipolar_geometry.hpp"
+#include "model/optics/pan_tilt_zoom_camera.hpp"
 
 namespace saccade::estimation::kmeans {
 
@@ -35,23 +36,9 @@ struct TrackerInitialisation {
   int box_target_centres = 3;                  ///< kBox: n
 };
 
-/// One FV-PTZ camera of the pair, as the tracker sees it: camera `camera_number` of `unit`, the
-/// same camera model and pan-tilt kinematics (model/optics) the renderer and the ground truth
-/// use, nominal or calibrated. The unit's intrinsics hold at `reference_focal_length`; a zoom
-/// rescales them (CameraIntrinsics::scaled_focal_length).
-struct StereoCameraGeometry {
-  std::shared_ptr<const model::optics::CameraHead> unit;
-  int camera_number = 1;
-  double reference_focal_length = 0.0;  ///< [m], > 0
-  [[nodiscard]] const model::optics::CameraIntrinsics& intrinsics() const {
-    return unit->camera(camera_number).intrinsics;
-  }
-  /// The view at focal length f [m] and pan/tilt angles [rad]: intrinsics scaled by
-  /// f / reference_focal_length, pose unit->X_WC(camera_number, pan, tilt). Empty if f does not
-  /// give valid intrinsics (not finite, <= 0). No exceptions.
-  [[nodiscard]] std::optional<model::optics::CameraView> view(double focal_length, double pan,
-                                                              double tilt) const noexcept;
-};
+/// One FV-PTZ camera of the pair: the general pan-tilt-zoom camera of model/optics, the same
+/// camera model and kinematics the renderer and the ground truth use (the tracker's name for it).
+using StereoCameraGeometry = model::optics::PanTiltZoomCamera;
 
 struct StereoTrackerParams {
   KMeansTrackerParams tracker;  ///< both cameras
