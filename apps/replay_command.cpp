@@ -9,7 +9,7 @@
 #include "apps/commands.hpp"
 #include "hw/runlog/replay.hpp"
 #include "model/io/atomic_output.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 
 namespace saccade::apps {
 

@@ -2,7 +2,7 @@
 // blocks in the fixed-rate loop against its devices and writes log.csv, loop_stats.json,
 // summary.md and summary.json into DIR. Ctrl-C stops the motors, flushes the log and prints the
 // stats. --clock lockstep runs the loop on the simulated world's clock (simulated devices only;
-// systems/runs/run_clock.hpp). DIR is built aside and swapped in when the run ends
+// hw/run/run_clock.hpp). DIR is built aside and swapped in when the run ends
 // (model/io/atomic_output.hpp): a run that fails to start leaves DIR as it was. --view serves
 // the live view (docs/live-view.md; loopback only unless --view-any-address).
 #include <fmt/format.h>
@@ -14,7 +14,7 @@
 #include "apps/view_options.hpp"
 #include "model/config/input_limits.hpp"
 #include "model/io/atomic_output.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 
 namespace saccade::apps {
 
@@ -33,7 +33,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"wall", "lockstep"}));
   const auto view = add_view_options(*cmd);
   cmd->callback([config, out, duration, clock, view, &exit_code] {
-    const auto run = systems::load_loop_run(*config, systems::parse_run_clock(*clock));
+    const auto run = systems::load_loop_run(*config, hw::parse_run_clock(*clock));
     if (view->requested()) {
       view->apply(run->live_view_options());
       run->enable_live_view(true);

@@ -75,16 +75,16 @@
 #include "systems/oike2007/oike_experiments.hpp"
 #include "systems/oike2007/oike_live_view.hpp"
 #include "systems/oike2007/oike_system.hpp"
-#include "systems/runs/camera_set_config.hpp"
-#include "systems/runs/hardware_run.hpp"
-#include "systems/runs/link_figures.hpp"
-#include "systems/runs/live_loop_progress.hpp"
+#include "hw/run/camera_set_config.hpp"
+#include "systems/runs/loop_run.hpp"
+#include "hw/run/link_figures.hpp"
+#include "hw/run/live_loop_progress.hpp"
 #include "systems/runs/oike_zoom_focus.hpp"
 #include "systems/runs/run_kinds.hpp"
-#include "systems/runs/run_status_line.hpp"
+#include "hw/run/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
-#include "systems/runs/serve_loop_view.hpp"
-#include "systems/runs/supervised_loop.hpp"
+#include "view/serve_loop_view.hpp"
+#include "hw/run/supervised_loop.hpp"
 #include "systems/summary.hpp"
 
 namespace saccade::systems {
@@ -188,7 +188,7 @@ class OikeCycleLog final : public hw::CycleObserver {
   }
 
   [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
-  LiveLoopProgress& progress() { return progress_; }
+  hw::LiveLoopProgress& progress() { return progress_; }
   [[nodiscard]] double reliability(int i) const { return i == 0 ? reliability_l_.load() : reliability_r_.load(); }
   [[nodiscard]] double weight() const { return weight_now_.load(); }
   [[nodiscard]] bool lost() const { return lost_.load(); }
@@ -200,7 +200,7 @@ class OikeCycleLog final : public hw::CycleObserver {
   int angle_, command_, skew_;
   std::array<int, 2> stamp_;
   int stale_;
-  LiveLoopProgress progress_;
+  hw::LiveLoopProgress progress_;
   std::shared_ptr<const hw::sim::SimulatedWorld> world_;
   std::array<const hw::sim::SimCamera*, 2> truth_camera_{nullptr, nullptr};
   std::vector<Row> rows_;
@@ -226,9 +226,9 @@ class LoopClockDevice final : public hw::LoopDevice {
   int now_ = 0;
 };
 
-class Oike2007HardwareRun final : public LoopRun {
+class Oike2007Run final : public LoopRun {
  public:
-  Oike2007HardwareRun(const ConfigNode& root, RunClock clock)
+  Oike2007Run(const ConfigNode& root, hw::RunClock clock)
       : clock_(clock),
         duration_(root.get<double>("duration_s")),
         status_line_(root.get_or<bool>("status_line", true)),
@@ -247,18 +247,18 @@ class Oike2007HardwareRun final : public LoopRun {
       root.child("loop").fail("period", fmt::format("must be the frame period 1 / frame_rate = {:.17g} s (got {:.17g} s)",
                                                     frame_period, loop_.period));
     }
-    camera_set_ = read_camera_set_config(root, {"left", "right"}, "Oike et al.'s two FV-PTZ cameras");
+    camera_set_ = hw::read_camera_set_config(root, {"left", "right"}, "Oike et al.'s two FV-PTZ cameras");
     {
       std::vector<std::string> names, uris;
       for (const auto& c : camera_set_.cameras) {
         names.push_back(c.name);
         uris.push_back(c.uri);
       }
-      require_simulated_cameras(clock_, root, names, uris);
+      hw::require_simulated_cameras(clock_, root, names, uris);
       const ConfigNode p = root.child("pan_tilt");
       for (int i = 0; i < 2; ++i) {
         pan_tilt_[static_cast<size_t>(i)] = p.get<std::string>(kSide[static_cast<size_t>(i)]);
-        require_simulated_pan_tilt(clock_, p, kSide[static_cast<size_t>(i)], pan_tilt_[static_cast<size_t>(i)]);
+        hw::require_simulated_pan_tilt(clock_, p, kSide[static_cast<size_t>(i)], pan_tilt_[static_cast<size_t>(i)]);
       }
     }
     if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);
@@ -361,11 +361,11 @@ class Oike2007HardwareRun final : public LoopRun {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
     std::array<std::unique_ptr<hw::PanTiltLoopDevice>, 2> units;
-    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], host_limits(safety_));
+    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], hw::host_limits(safety_));
     safety::HaltGuard halt_guard({units[0].get(), units[1].get()});
-    const auto clock_owner = make_run_clock(clock_, loop_.spin_margin);
+    const auto clock_owner = hw::make_run_clock(clock_, loop_.spin_margin);
     hw::Clock& clock = *clock_owner;
-    const SerialOpenCvScope opencv_threads(world_.has_value());
+    const hw::SerialOpenCvScope opencv_threads(world_.has_value());
     // The lens units after the pan-tilt units: a VISCA camera's two devices share its link.
     LensPositionMap lenses;
     std::array<std::unique_ptr<hw::ZoomFocusLoopDevice>, 2> lens_units;
@@ -383,25 +383,25 @@ class Oike2007HardwareRun final : public LoopRun {
     }
     hw::camera::CameraSetOptions camera_options = camera_set_.options;
     // Lockstep: the clock's settle at the first instant waits for every first frame.
-    if (clock_ == RunClock::kLockstep) camera_options.first_frame_timeout = std::chrono::milliseconds(0);
+    if (clock_ == hw::RunClock::kLockstep) camera_options.first_frame_timeout = std::chrono::milliseconds(0);
     auto cams = hw::camera::CameraSetDevice::from_uris(kCameras, camera_set_.cameras, clock, camera_options, world);
     std::vector<hw::ZoomFocusLoopDevice*> lens_devices;
     for (auto& l : lens_units) {
       if (l) lens_devices.push_back(l.get());
     }
-    join_lockstep(clock, {units[0].get(), units[1].get()}, cams.get(), lens_devices);
+    hw::join_lockstep(clock, {units[0].get(), units[1].get()}, cams.get(), lens_devices);
 
     LoopClockDevice loop_clock("loop_clock", clock);  // read after the cameras and the units
     std::vector<hw::LoopDevice*> devices{cams.get(), units[0].get(), units[1].get(), &loop_clock};
     devices.insert(devices.end(), lens_devices.begin(), lens_devices.end());
-    SupervisedLoop supervised(diagram, devices, clock, loop_, safety_);
+    hw::SupervisedLoop supervised(diagram, devices, clock, loop_, safety_);
     const safety::SafetySupervisor& supervisor = supervised.supervisor();
     OikeCycleLog log(loop_.cycles_for(seconds), *diagram, *cams, *units[0],
                     supervised.loop().period(), world);
     view::serve_loop_view(supervised, live_view(), "Oike et al. 2007: binocular K-means tracking (saccade run)",
                           std::make_unique<oike::OikeLiveView>(*diagram, oike::oike_tracker_params(system_, method_)));
     supervised.start("oike2007: cannot start", out);
-    RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
+    hw::RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       return log.progress().status_text(seconds) +
              fmt::format(" | {} R_l {:.2f} R_r {:.2f} w {:.2f} | {}", log.lost() ? "LOST    " : "tracking",
                          log.reliability(0), log.reliability(1), log.weight(), safety::to_string(supervisor.state()));
@@ -433,7 +433,7 @@ class Oike2007HardwareRun final : public LoopRun {
     summary.figures["clock"] = std::string(to_string(clock_));
     summary.figures["method"] = static_cast<int>(method_);
     summary.figures["pan_tilt"] = {{"left", pan_tilt_[0]}, {"right", pan_tilt_[1]}};
-    summary.figures["cameras"] = camera_uri_figures(camera_set_);
+    summary.figures["cameras"] = hw::camera_uri_figures(camera_set_);
     summary.figures["initial_boxes"] = {{"left", {boxes_[0].x, boxes_[0].y, boxes_[0].width, boxes_[0].height}},
                                         {"right", {boxes_[1].x, boxes_[1].y, boxes_[1].width, boxes_[1].height}}};
     if (zoom_focus_) {
@@ -457,9 +457,9 @@ class Oike2007HardwareRun final : public LoopRun {
                                       {"lost_at_end", previous_lost != 0.0},
                                       {"state_at_end", previous_lost != 0.0 ? "LOST" : "tracking"}};
     summary.figures["run_log_records"] = supervised.run_log_records();
-    summary.figures["camera_set"] = camera_set_figures(cams->frame_set());
+    summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set());
     summary.figures["supervisor"] = supervised.supervisor_figures();
-    summary.figures["links"] = link_figures(devices);
+    summary.figures["links"] = hw::link_figures(devices);
     if (world) {
       summary.figures["ground_truth"] = ground_truth_figures(log, seconds);
       const std::string key = fmt::format("method{}", static_cast<int>(method_));
@@ -599,13 +599,13 @@ class Oike2007HardwareRun final : public LoopRun {
     }
   }
 
-  RunClock clock_;
+  hw::RunClock clock_;
   double duration_;
   bool status_line_;
   hw::LoopConfig loop_;
   oike::OikeSystemConfig system_;
   estimation::kmeans::CouplingMethod method_ = estimation::kmeans::CouplingMethod::kRelativeReliability;
-  CameraSetConfig camera_set_;
+  hw::CameraSetConfig camera_set_;
   std::array<std::string, 2> pan_tilt_;
   std::optional<WorldConfig> world_;
   std::array<cv::Rect, 2> boxes_;
@@ -616,6 +616,6 @@ class Oike2007HardwareRun final : public LoopRun {
 
 }  // namespace
 
-std::unique_ptr<LoopRun> make_oike2007_run(const ConfigNode& root, RunClock clock) { return std::make_unique<Oike2007HardwareRun>(root, clock); }
+std::unique_ptr<LoopRun> make_oike2007_run(const ConfigNode& root, hw::RunClock clock) { return std::make_unique<Oike2007Run>(root, clock); }
 
 }  // namespace saccade::systems

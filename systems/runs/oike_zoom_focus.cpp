@@ -20,7 +20,7 @@ constexpr std::array<const char*, 2> kSide = {"left", "right"};
 }  // namespace
 
 std::optional<OikeZoomFocus> OikeZoomFocus::from_yaml(const model::config::ConfigNode& root, const oike2007::OikeSystemConfig& system,
-                                                     RunClock clock) {
+                                                     hw::RunClock clock) {
   const auto node = root.optional_child("zoom_focus");
   if (!node) return std::nullopt;
   OikeZoomFocus z;
@@ -32,7 +32,7 @@ std::optional<OikeZoomFocus> OikeZoomFocus::from_yaml(const model::config::Confi
   z.initial_focus_ = system.focus.initial_position;
   for (size_t i = 0; i < 2; ++i) {
     z.uris_[i] = node->get<std::string>(kSide[i]);
-    require_simulated_pan_tilt(clock, *node, kSide[i], z.uris_[i]);
+    hw::require_simulated_pan_tilt(clock, *node, kSide[i], z.uris_[i]);
     try {
       (void)hw::make_zoom_focus(z.uris_[i], fmt::format("lens_{}", kSide[i]), z.map_);
     } catch (const std::invalid_argument& e) {

@@ -36,7 +36,7 @@
 #include "model/diagram_builder.hpp"
 #include "model/optics/lens_map.hpp"
 #include "systems/oike2007/oike_system.hpp"
-#include "systems/runs/run_clock.hpp"
+#include "hw/run/run_clock.hpp"
 #include "systems/runs/simulated_world_config.hpp"
 
 namespace saccade::systems {
@@ -47,7 +47,7 @@ class OikeZoomFocus {
   /// lockstep: that they name simulated lenses, run_clock.hpp).
   /// @throws model::config::ConfigError naming the file and key.
   static std::optional<OikeZoomFocus> from_yaml(const model::config::ConfigNode& root, const oike2007::OikeSystemConfig& system,
-                                                RunClock clock);
+                                                hw::RunClock clock);
 
   /// The loop bindings of lens_left / lens_right.
   void add_bindings(hw::LoopConfig& loop) const;

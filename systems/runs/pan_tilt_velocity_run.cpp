@@ -38,12 +38,12 @@
 #include "hw/safety/safety_supervisor.hpp"
 #include "hw/safety/velocity_pattern.hpp"
 #include "model/diagram_builder.hpp"
-#include "systems/runs/hardware_run.hpp"
-#include "systems/runs/live_loop_progress.hpp"
+#include "systems/runs/loop_run.hpp"
+#include "hw/run/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
-#include "systems/runs/run_status_line.hpp"
-#include "systems/runs/link_figures.hpp"
-#include "systems/runs/supervised_loop.hpp"
+#include "hw/run/run_status_line.hpp"
+#include "hw/run/link_figures.hpp"
+#include "hw/run/supervised_loop.hpp"
 #include "systems/summary.hpp"
 
 namespace saccade::systems {
@@ -80,20 +80,20 @@ class GazeLog final : public hw::CycleObserver {
                      1e-9 * static_cast<double>((r.end - r.wake).count()), static_cast<int>(supervisor_.state())});
   }
   [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
-  LiveLoopProgress& progress() { return progress_; }
+  hw::LiveLoopProgress& progress() { return progress_; }
   /// Largest period error since the last call, s.
 
  private:
   model::PortLocator request_;
   int angle_state_, command_;
   const safety::SafetySupervisor& supervisor_;
-  LiveLoopProgress progress_;
+  hw::LiveLoopProgress progress_;
   std::vector<Row> rows_;
 };
 
 class PanTiltVelocityRun final : public LoopRun {
  public:
-  PanTiltVelocityRun(const ConfigNode& root, RunClock clock)
+  PanTiltVelocityRun(const ConfigNode& root, hw::RunClock clock)
       : clock_(clock),
         duration_(root.get<double>("duration_s")),
         uri_(root.get<std::string>("device")),
@@ -114,7 +114,7 @@ class PanTiltVelocityRun final : public LoopRun {
     } catch (const std::invalid_argument& e) {
       root.fail("device", e.what());
     }
-    require_simulated_pan_tilt(clock_, root, "device", uri_);
+    hw::require_simulated_pan_tilt(clock_, root, "device", uri_);
   }
 
   std::shared_ptr<const model::Diagram> diagram() const override {
@@ -127,11 +127,11 @@ class PanTiltVelocityRun final : public LoopRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-    auto device = hw::PanTiltLoopDevice::from_uri(uri_, kDevice, host_limits(safety_));
+    auto device = hw::PanTiltLoopDevice::from_uri(uri_, kDevice, hw::host_limits(safety_));
     safety::HaltGuard halt_guard({device.get()});
-    const auto clock = make_run_clock(clock_, loop_.spin_margin);
-    join_lockstep(*clock, {device.get()}, nullptr);
-    SupervisedLoop supervised(diagram, {device.get()}, *clock, loop_, safety_);
+    const auto clock = hw::make_run_clock(clock_, loop_.spin_margin);
+    hw::join_lockstep(*clock, {device.get()}, nullptr);
+    hw::SupervisedLoop supervised(diagram, {device.get()}, *clock, loop_, safety_);
     const safety::SafetySupervisor& supervisor = supervised.supervisor();
     GazeLog log(loop_.cycles_for(seconds), diagram->output_locator("pattern.rate_command"),
                 device->state_index("angle"), device->command_index("rate_command"), supervisor, supervised.loop().period());
@@ -141,7 +141,7 @@ class PanTiltVelocityRun final : public LoopRun {
       fmt::print("{} limits in use: [{:.4f}, {:.4f}] rad, {:.3f} rad/s, {:.3f} rad/s^2\n", safety_.axes[static_cast<size_t>(i)].name,
                  l.position_min, l.position_max, l.velocity_max, l.acceleration_max);
     }
-    RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
+    hw::RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       return log.progress().status_text(seconds) + fmt::format(" | supervisor {:<16}", safety::to_string(supervisor.state()));
     });
     const hw::LoopResult result = supervised.run_for(seconds, log);
@@ -168,7 +168,7 @@ class PanTiltVelocityRun final : public LoopRun {
     summary.figures["cycles"] = static_cast<long long>(log.rows().size());
     summary.figures["run_log_records"] = supervised.run_log_records();
     summary.figures["supervisor"] = supervised.supervisor_figures();
-    summary.figures["links"] = link_figures({device.get()});
+    summary.figures["links"] = hw::link_figures({device.get()});
     summary.notes.push_back("log.csv: the pattern's request, the supervised command and the measured angles per cycle; "
                             "run.log: every cycle's exported outputs and timing (crash-safe); "
                             "loop timing in loop_stats.json; the supervisor's rules in docs/safety.md.");
@@ -177,7 +177,7 @@ class PanTiltVelocityRun final : public LoopRun {
   }
 
  private:
-  RunClock clock_;
+  hw::RunClock clock_;
   double duration_;
   std::string uri_;
   bool status_line_;
@@ -188,7 +188,7 @@ class PanTiltVelocityRun final : public LoopRun {
 
 }  // namespace
 
-std::unique_ptr<LoopRun> make_pan_tilt_velocity_run(const ConfigNode& root, RunClock clock) {
+std::unique_ptr<LoopRun> make_pan_tilt_velocity_run(const ConfigNode& root, hw::RunClock clock) {
   return std::make_unique<PanTiltVelocityRun>(root, clock);
 }
 

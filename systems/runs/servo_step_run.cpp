@@ -23,9 +23,9 @@
 #include "hw/simulated_motor_device.hpp"
 #include "model/plants/dc_motor.hpp"
 #include "model/simulator_config.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "systems/runs/run_kinds.hpp"
-#include "systems/runs/supervised_loop.hpp"
+#include "hw/run/supervised_loop.hpp"
 #include "systems/step/servo_step_system.hpp"
 #include "systems/summary.hpp"
 #include "verification/step_info.hpp"
@@ -68,7 +68,7 @@ class StepLog final : public hw::CycleObserver {
 
 class ServoStepRun final : public LoopRun {
  public:
-  ServoStepRun(const ConfigNode& root, RunClock clock)
+  ServoStepRun(const ConfigNode& root, hw::RunClock clock)
       : clock_(clock),
         duration_(root.get<double>("duration_s")),
         loop_(hw::LoopConfig::from_yaml(root.child("loop"))),
@@ -91,14 +91,14 @@ class ServoStepRun final : public LoopRun {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
 
-    const auto clock = make_run_clock(clock_, loop_.spin_margin);
+    const auto clock = hw::make_run_clock(clock_, loop_.spin_margin);
     hw::SimulatedMotorDevice::Settings settings;
     settings.integrator = simulator_.integrator;
     // Lockstep: the plant moves on the loop's nominal instants, the Simulator's time base.
     settings.time_source =
-        clock_ == RunClock::kLockstep ? hw::SimulatedMotorDevice::TimeSource::kNominal : hw::SimulatedMotorDevice::TimeSource::kClock;
+        clock_ == hw::RunClock::kLockstep ? hw::SimulatedMotorDevice::TimeSource::kNominal : hw::SimulatedMotorDevice::TimeSource::kClock;
     hw::SimulatedMotorDevice motor("motor", std::make_shared<model::plants::DcMotorAxis>(system_.motor), *clock, settings);
-    SupervisedLoop looped(diagram, {&motor}, *clock, loop_, std::nullopt);
+    hw::SupervisedLoop looped(diagram, {&motor}, *clock, loop_, std::nullopt);
     StepLog log(loop_.cycles_for(seconds), *diagram, motor);
     looped.start("servo_step: cannot start", out);
     const hw::LoopResult result = looped.run_for(seconds, log);
@@ -147,7 +147,7 @@ class ServoStepRun final : public LoopRun {
   }
 
  private:
-  RunClock clock_;
+  hw::RunClock clock_;
   double duration_;
   hw::LoopConfig loop_;
   model::SimulatorConfig simulator_;
@@ -156,6 +156,6 @@ class ServoStepRun final : public LoopRun {
 
 }  // namespace
 
-std::unique_ptr<LoopRun> make_servo_step_run(const ConfigNode& root, RunClock clock) { return std::make_unique<ServoStepRun>(root, clock); }
+std::unique_ptr<LoopRun> make_servo_step_run(const ConfigNode& root, hw::RunClock clock) { return std::make_unique<ServoStepRun>(root, clock); }
 
 }  // namespace saccade::systems

@@ -53,14 +53,14 @@
 #include "hw/pan_tilt_uri.hpp"
 #include "hw/safety/halt_guard.hpp"
 #include "hw/safety/safety_supervisor.hpp"
-#include "systems/runs/camera_set_config.hpp"
-#include "systems/runs/hardware_run.hpp"
-#include "systems/runs/live_loop_progress.hpp"
+#include "hw/run/camera_set_config.hpp"
+#include "systems/runs/loop_run.hpp"
+#include "hw/run/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
-#include "systems/runs/run_status_line.hpp"
+#include "hw/run/run_status_line.hpp"
 #include "systems/runs/simulated_world_config.hpp"
-#include "systems/runs/serve_loop_view.hpp"
-#include "systems/runs/supervised_loop.hpp"
+#include "view/serve_loop_view.hpp"
+#include "hw/run/supervised_loop.hpp"
 #include "systems/summary.hpp"
 #include "systems/zhao2011/zhao2011_definition.hpp"
 #include "systems/zhao2011/zhao2011_metrics.hpp"
@@ -117,7 +117,7 @@ class ZhaoCycleLog final : public hw::CycleObserver {
   }
 
   [[nodiscard]] const std::vector<Row>& rows() const { return rows_; }
-  LiveLoopProgress& progress() { return progress_; }
+  hw::LiveLoopProgress& progress() { return progress_; }
   [[nodiscard]] int tracking_camera() const { return tracking_camera_.load(); }
   [[nodiscard]] double skew() const { return skew_now_.load(); }
   [[nodiscard]] bool lost() const { return lost_.load(); }
@@ -125,7 +125,7 @@ class ZhaoCycleLog final : public hw::CycleObserver {
  private:
   model::PortLocator position_, camera_, valid_, lost_state_;
   int angle_, command_, skew_, stale_;
-  LiveLoopProgress progress_;
+  hw::LiveLoopProgress progress_;
   std::vector<Row> rows_;
   std::atomic<double> skew_now_{0.0};
   std::atomic<int> tracking_camera_{0};
@@ -193,9 +193,9 @@ class BothRecords final : public hw::CycleObserver {
   hw::CycleObserver& b_;
 };
 
-class Zhao2011HardwareRun final : public LoopRun {
+class Zhao2011Run final : public LoopRun {
  public:
-  Zhao2011HardwareRun(const ConfigNode& root, RunClock clock)
+  Zhao2011Run(const ConfigNode& root, hw::RunClock clock)
       : clock_(clock),
         duration_(root.get<double>("duration_s")),
         pan_tilt_(root.get<std::string>("pan_tilt")),
@@ -208,15 +208,15 @@ class Zhao2011HardwareRun final : public LoopRun {
       system_ = zhao2011::parse_zhao2011_config(doc.root());
     }
     const std::vector<std::string> camera_names(zhao2011::kCameraNames.begin(), zhao2011::kCameraNames.end());
-    camera_set_ = read_camera_set_config(root, camera_names, "Zhao et al.'s four heads");
+    camera_set_ = hw::read_camera_set_config(root, camera_names, "Zhao et al.'s four heads");
     {
       std::vector<std::string> names, uris;
       for (const auto& c : camera_set_.cameras) {
         names.push_back(c.name);
         uris.push_back(c.uri);
       }
-      require_simulated_cameras(clock_, root, names, uris);
-      require_simulated_pan_tilt(clock_, root, "pan_tilt", pan_tilt_);
+      hw::require_simulated_cameras(clock_, root, names, uris);
+      hw::require_simulated_pan_tilt(clock_, root, "pan_tilt", pan_tilt_);
     }
     if (const auto w = root.optional_child("world")) {
       world_ = WorldConfig::from_yaml(*w);
@@ -263,11 +263,11 @@ class Zhao2011HardwareRun final : public LoopRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTiltDevice, host_limits(safety_));
+    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTiltDevice, hw::host_limits(safety_));
     safety::HaltGuard halt_guard({unit.get()});
-    const auto clock_owner = make_run_clock(clock_, loop_.spin_margin);
+    const auto clock_owner = hw::make_run_clock(clock_, loop_.spin_margin);
     hw::Clock& clock = *clock_owner;
-    const SerialOpenCvScope opencv_threads(world_.has_value());
+    const hw::SerialOpenCvScope opencv_threads(world_.has_value());
     std::shared_ptr<const hw::sim::SimulatedWorld> world;
     if (world_) {
       auto* sim_unit = dynamic_cast<hw::devsim::DevsimPanTilt*>(&unit->unit());
@@ -277,11 +277,11 @@ class Zhao2011HardwareRun final : public LoopRun {
     }
     hw::camera::CameraSetOptions camera_options = camera_set_.options;
     // Lockstep: the clock's settle at the first instant waits for every first frame.
-    if (clock_ == RunClock::kLockstep) camera_options.first_frame_timeout = std::chrono::milliseconds(0);
+    if (clock_ == hw::RunClock::kLockstep) camera_options.first_frame_timeout = std::chrono::milliseconds(0);
     auto cams = hw::camera::CameraSetDevice::from_uris(kCameraSetDevice, camera_set_.cameras, clock, camera_options, world);
-    join_lockstep(clock, {unit.get()}, cams.get());
+    hw::join_lockstep(clock, {unit.get()}, cams.get());
 
-    SupervisedLoop supervised(diagram, {cams.get(), unit.get()}, clock, loop_, safety_);
+    hw::SupervisedLoop supervised(diagram, {cams.get(), unit.get()}, clock, loop_, safety_);
     const safety::SafetySupervisor& supervisor = supervised.supervisor();
     const size_t capacity = loop_.cycles_for(seconds);
     ZhaoCycleLog log(capacity, *diagram, *cams, *unit, supervised.loop().period());
@@ -290,7 +290,7 @@ class Zhao2011HardwareRun final : public LoopRun {
     view::serve_loop_view(supervised, live_view(), "Zhao et al. 2011: four-camera head (saccade run)",
                           std::make_unique<zhao2011::ZhaoLiveView>(*diagram, system_.vision.pattern));
     supervised.start("zhao2011: cannot start", out);
-    RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
+    hw::RunStatusLine status(status_line_, [&log, &supervisor, seconds] {
       const int cam = log.tracking_camera();
       return log.progress().status_text(seconds) +
              fmt::format(" | {} | skew {:6.2f} ms | {}",
@@ -324,7 +324,7 @@ class Zhao2011HardwareRun final : public LoopRun {
     summary.title = "Zhao et al. 2011 four-camera tracking head in the fixed-rate loop";
     summary.figures["clock"] = std::string(to_string(clock_));
     summary.figures["pan_tilt"] = pan_tilt_;
-    summary.figures["cameras"] = camera_uri_figures(camera_set_);
+    summary.figures["cameras"] = hw::camera_uri_figures(camera_set_);
     summary.figures["stop_reason"] = std::string(hw::to_string(result.reason));
     summary.figures["stop_message"] = result.message;
     summary.figures["cycles"] = static_cast<long long>(log.rows().size());
@@ -334,7 +334,7 @@ class Zhao2011HardwareRun final : public LoopRun {
                                       {"lost_events", lost_events},
                                       {"state_at_end", previous_lost != 0.0 ? "LOST" : "tracking"}};
     summary.figures["run_log_records"] = supervised.run_log_records();
-    summary.figures["camera_set"] = camera_set_figures(cams->frame_set());
+    summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set());
     summary.figures["supervisor"] = supervised.supervisor_figures();
     if (world && truth_) {
       const zhao2011::Zhao2011Metrics m =
@@ -381,13 +381,13 @@ class Zhao2011HardwareRun final : public LoopRun {
     return {1, 2};
   }
 
-  RunClock clock_;
+  hw::RunClock clock_;
   double duration_;
   std::string pan_tilt_;
   bool status_line_;
   hw::LoopConfig loop_;
   zhao2011::Zhao2011Config system_;
-  CameraSetConfig camera_set_;
+  hw::CameraSetConfig camera_set_;
   std::optional<WorldConfig> world_;
   std::optional<zhao2011::Zhao2011Config> truth_;
   Eigen::Vector2d start_angles_ = Eigen::Vector2d::Zero();
@@ -396,6 +396,6 @@ class Zhao2011HardwareRun final : public LoopRun {
 
 }  // namespace
 
-std::unique_ptr<LoopRun> make_zhao2011_run(const ConfigNode& root, RunClock clock) { return std::make_unique<Zhao2011HardwareRun>(root, clock); }
+std::unique_ptr<LoopRun> make_zhao2011_run(const ConfigNode& root, hw::RunClock clock) { return std::make_unique<Zhao2011Run>(root, clock); }
 
 }  // namespace saccade::systems

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "run_test_support.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 
 namespace saccade::systems {
 namespace {
@@ -53,7 +53,7 @@ TEST(LinkFaultsRun, DropsCorruptionsAndADisconnectEndInRecoveryThroughTheRealDri
   // One restart allowed: a drop or corruption the driver failed to ride out would be a second
   // link-loss safe stop, which then ends the run.
   std::ofstream(dir / "faults.yaml") << config_text(uri, 1);
-  const auto run = load_loop_run((dir / "faults.yaml").string(), RunClock::kLockstep);
+  const auto run = load_loop_run((dir / "faults.yaml").string(), hw::RunClock::kLockstep);
   run->run(dir, kDuration);  // throws if a safe stop stands at the end
 
   const auto summary = read_json(dir / "summary.json");
@@ -132,7 +132,7 @@ TEST(LinkFaultsRun, DropsCorruptionsAndADisconnectEndInRecoveryThroughTheRealDri
 TEST(LinkFaultsRun, WithoutRecoveryADisconnectIsASafeStopThatStands) {
   const auto dir = testing::scratch_dir("link_faults_no_recovery");
   std::ofstream(dir / "cut.yaml") << config_text("devsim+ptu:?disconnect_every_s=0.5&reconnect_after_s=0.2", 0);
-  const auto run = load_loop_run((dir / "cut.yaml").string(), RunClock::kLockstep);
+  const auto run = load_loop_run((dir / "cut.yaml").string(), hw::RunClock::kLockstep);
   try {
     run->run(dir, kDuration);
     FAIL() << "must throw";
@@ -157,7 +157,7 @@ TEST(LinkFaultsRun, BadFaultKeysAreNamedInTheUriError) {
            {"drop_every=ten", "'drop_every'"}}) {
     std::ofstream(dir / "bad.yaml") << config_text("devsim+ptu:?" + query, 0);
     try {
-      (void)load_loop_run((dir / "bad.yaml").string(), RunClock::kLockstep);
+      (void)load_loop_run((dir / "bad.yaml").string(), hw::RunClock::kLockstep);
       ADD_FAILURE() << query << " was accepted";
     } catch (const std::exception& e) {
       const std::string m = e.what();
@@ -168,7 +168,7 @@ TEST(LinkFaultsRun, BadFaultKeysAreNamedInTheUriError) {
   // The recovery policy's keys too, with the file and dotted key.
   std::ofstream(dir / "bad.yaml") << config_text("devsim+ptu:", -1);
   try {
-    (void)load_loop_run((dir / "bad.yaml").string(), RunClock::kLockstep);
+    (void)load_loop_run((dir / "bad.yaml").string(), hw::RunClock::kLockstep);
     ADD_FAILURE() << "max_restarts -1 was accepted";
   } catch (const std::exception& e) {
     const std::string m = e.what();

@@ -22,7 +22,7 @@
 #include "model/config/yaml_config.hpp"
 #include "systems/oike2007/oike_experiments.hpp"
 #include "systems/oike2007/oike_system.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "systems/zhao2011/zhao2011_metrics.hpp"
 #include "systems/zhao2011/zhao2011_system.hpp"
 #include "run_test_support.hpp"
@@ -57,7 +57,7 @@ TEST(LockstepEquivalence, OikeRunFollowsTheSimulationOfTheSameScene) {
   const int frames = 30;  // 1 s at 30 Hz: the release and the first swing
   const auto dir = testing::scratch_dir("lockstep_oike");
   const auto run_yaml = oike_configs(dir, frames);
-  load_loop_run(run_yaml.string(), RunClock::kLockstep)->run(dir, frames / 30.0);
+  load_loop_run(run_yaml.string(), hw::RunClock::kLockstep)->run(dir, frames / 30.0);
   const auto log = testing::read_csv_columns(dir / "log.csv");
   const auto doc = model::config::ConfigDocument::load_file((dir / "pendulum.yaml").string());
   const auto config = oike2007::OikeSystemConfig::from_yaml(doc.root());

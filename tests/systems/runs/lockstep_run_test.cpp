@@ -12,7 +12,7 @@
 #include <string>
 
 #include "model/config/yaml_config.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "run_test_support.hpp"
 
 namespace saccade::systems {
@@ -22,7 +22,7 @@ const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
 
 std::string refusal(const std::string& path) {
   try {
-    (void)load_loop_run(path, RunClock::kLockstep);
+    (void)load_loop_run(path, hw::RunClock::kLockstep);
   } catch (const model::config::ConfigError& e) {
     return e.what();
   }
@@ -30,16 +30,16 @@ std::string refusal(const std::string& path) {
 }
 
 TEST(LockstepRun, ConfigsNamingRealDevicesAreRefusedNamingTheDevice) {
-  const std::string hw = kSrc + "/configs/hw/";
-  const std::string ptu = refusal(hw + "ptu_sine.yaml");
+  const std::string hw_configs = kSrc + "/configs/hw/";
+  const std::string ptu = refusal(hw_configs + "ptu_sine.yaml");
   EXPECT_NE(ptu.find("ptu_sine.yaml"), std::string::npos) << ptu;
   EXPECT_NE(ptu.find("device"), std::string::npos) << ptu;
   EXPECT_NE(ptu.find("names the real device 'ptu:/dev/ttyUSB0?baud=38400'"), std::string::npos) << ptu;
   // The cameras are checked first: the first real one is named.
-  const std::string oike = refusal(hw + "oike2007.yaml");
+  const std::string oike = refusal(hw_configs + "oike2007.yaml");
   EXPECT_NE(oike.find("cameras"), std::string::npos) << oike;
   EXPECT_NE(oike.find("camera 'left' names the real device 'v4l2:/dev/video0"), std::string::npos) << oike;
-  const std::string zhao = refusal(hw + "zhao2011.yaml");
+  const std::string zhao = refusal(hw_configs + "zhao2011.yaml");
   EXPECT_NE(zhao.find("camera 'cam1' names the real device 'aravis:HEAD-CAM1"), std::string::npos) << zhao;
   // Simulated cameras with a real unit: the unit is named.
   const auto dir = testing::scratch_dir("lockstep_refused");
@@ -52,9 +52,9 @@ TEST(LockstepRun, ConfigsNamingRealDevicesAreRefusedNamingTheDevice) {
   EXPECT_NE(unit.find("names the real device 'ptu:/dev/ttyUSB1'"), std::string::npos) << unit;
   // The shipped simulated-hardware configs are accepted in lockstep.
   for (const char* name : {"oike2007_sim.yaml", "zhao2011_sim.yaml"}) {
-    EXPECT_NO_THROW((void)load_loop_run(hw + name, RunClock::kLockstep)) << name;
+    EXPECT_NO_THROW((void)load_loop_run(hw_configs + name, hw::RunClock::kLockstep)) << name;
   }
-  EXPECT_NO_THROW((void)load_loop_run(kSrc + "/configs/run/pan_step_sim.yaml", RunClock::kLockstep));
+  EXPECT_NO_THROW((void)load_loop_run(kSrc + "/configs/run/pan_step_sim.yaml", hw::RunClock::kLockstep));
 }
 
 // A short Oike run in lockstep (the shipped config, cheap renders as in oike2007_run_test),
@@ -71,7 +71,7 @@ TEST(LockstepRun, SameConfigSameRunTwice) {
   std::ofstream(dir / "run.yaml") << text;
   for (const char* out : {"a", "b"}) {
     std::filesystem::create_directories(dir / out);
-    load_loop_run((dir / "run.yaml").string(), RunClock::kLockstep)->run(dir / out, 0.5);
+    load_loop_run((dir / "run.yaml").string(), hw::RunClock::kLockstep)->run(dir / out, 0.5);
   }
   const std::string a = testing::read_text(dir / "a" / "log.csv"), b = testing::read_text(dir / "b" / "log.csv");
   ASSERT_FALSE(a.empty());

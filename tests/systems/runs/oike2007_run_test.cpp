@@ -22,7 +22,7 @@
 
 #include "model/config/yaml_config.hpp"
 #include "systems/oike2007/oike_system.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "run_test_support.hpp"
 
 namespace saccade::systems {

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/config/yaml_config.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "run_test_support.hpp"
 
 namespace saccade::systems {
@@ -33,9 +33,9 @@ TEST(Oike2007ViscaRun, ShippedConfigsLoad) {
 // 640 x 480 with the shipped rendering: lockstep waits for every frame, however long it takes),
 // written to `dir`, on the pty (`ip` false) or VISCA over IP. On the wall clock the watchdog and
 // the reply timeouts are made generous: a loaded machine must not turn into a fault there.
-std::filesystem::path visca_sim_config(const std::filesystem::path& dir, bool ip, RunClock clock) {
+std::filesystem::path visca_sim_config(const std::filesystem::path& dir, bool ip, hw::RunClock clock) {
   std::string text = testing::shipped_hw_config("oike2007_visca_sim.yaml");
-  if (clock == RunClock::kWall) {
+  if (clock == hw::RunClock::kWall) {
     text = std::regex_replace(text, std::regex("timeout: 0\\.5\n"), "timeout: 5.0\n");
     text = std::regex_replace(text, std::regex("timeout_ms=500"), "timeout_ms=2000");
     EXPECT_EQ(text.find("timeout_ms=500"), std::string::npos);
@@ -48,7 +48,7 @@ std::filesystem::path visca_sim_config(const std::filesystem::path& dir, bool ip
 }
 
 // Runs the config of visca_sim_config for `seconds` on `clock` into `dir` and returns summary.json.
-nlohmann::json run_visca_sim(const std::filesystem::path& dir, RunClock clock, bool ip = false, double seconds = 2.0) {
+nlohmann::json run_visca_sim(const std::filesystem::path& dir, hw::RunClock clock, bool ip = false, double seconds = 2.0) {
   const auto run = load_loop_run(visca_sim_config(dir, ip, clock).string(), clock);
   EXPECT_NO_THROW(run->run(dir, seconds));
   const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
@@ -68,14 +68,14 @@ TEST(Oike2007ViscaRun, LockstepRefusesARealZoomFocusUnit) {
   std::ofstream(dir / "run.yaml") << text;
   std::string what;
   try {
-    (void)load_loop_run((dir / "run.yaml").string(), RunClock::kLockstep);
+    (void)load_loop_run((dir / "run.yaml").string(), hw::RunClock::kLockstep);
   } catch (const model::config::ConfigError& e) {
     what = e.what();
   }
   EXPECT_NE(what.find("run.yaml"), std::string::npos) << what;
   EXPECT_NE(what.find("zoom_focus.right"), std::string::npos) << what;
   EXPECT_NE(what.find("names the real device 'visca-ip:192.0.2.1:52381'"), std::string::npos) << what;
-  EXPECT_NO_THROW((void)load_loop_run((dir / "run.yaml").string(), RunClock::kWall));
+  EXPECT_NO_THROW((void)load_loop_run((dir / "run.yaml").string(), hw::RunClock::kWall));
   std::filesystem::remove_all(dir);
 }
 
@@ -84,7 +84,7 @@ TEST(Oike2007ViscaRun, LockstepRefusesARealZoomFocusUnit) {
 // 1.2 m/s (2 m -> 4.4 m in 2 s).
 TEST(Oike2007ViscaRun, SimulatedCamerasDriveTheirLensesThroughTheDriver) {
   const auto dir = testing::scratch_dir("oike2007_visca_lenses");
-  const auto f = run_visca_sim(dir, RunClock::kLockstep);
+  const auto f = run_visca_sim(dir, hw::RunClock::kLockstep);
   ASSERT_TRUE(f.contains("size_px")) << f.dump();
   const auto& lens = f["lens_truth"];
   const double d0 = lens["distance_m"]["left"]["first"].get<double>(), d1 = lens["distance_m"]["left"]["last"].get<double>();
@@ -108,7 +108,7 @@ TEST(Oike2007ViscaRun, SimulatedCamerasDriveTheirLensesThroughTheDriver) {
 // Fig. 12's claims on the right camera: the size kept, the defocus cancelled.
 TEST(Oike2007ViscaRun, SimulatedCamerasZoomAndFocusAsInFig12) {
   const auto dir = testing::scratch_dir("oike2007_visca_fig12");
-  const auto f = run_visca_sim(dir, RunClock::kLockstep);
+  const auto f = run_visca_sim(dir, hw::RunClock::kLockstep);
   ASSERT_TRUE(f.contains("size_px")) << f.dump();
   // Right, zoom control: the size stays within 15 % of the first frame's.
   const double right_ratio = f["size_px"]["right"]["last"].get<double>() / f["size_px"]["right"]["first"].get<double>();
@@ -129,7 +129,7 @@ TEST(Oike2007ViscaRun, LockstepRunIsAFunctionOfItsConfigOnBothTransports) {
   std::map<std::string, nlohmann::json> summary;
   for (const char* out : {"pty_a", "pty_b", "ip"}) {
     std::filesystem::create_directories(dir / out);
-    summary[out] = run_visca_sim(dir / out, RunClock::kLockstep, std::string(out) == "ip", 1.0);
+    summary[out] = run_visca_sim(dir / out, hw::RunClock::kLockstep, std::string(out) == "ip", 1.0);
   }
   for (const char* file : {"log.csv", "log_fig12.csv"}) {
     const std::string a = testing::read_text(dir / "pty_a" / file);
@@ -151,7 +151,7 @@ TEST(Oike2007ViscaRun, LockstepRunIsAFunctionOfItsConfigOnBothTransports) {
 // machine's load is asserted: the run completes, and the left lens (no zoom control) holds 12 mm.
 TEST(Oike2007ViscaRun, WallClockRunCompletes) {
   const auto dir = testing::scratch_dir("oike2007_visca_wall");
-  const auto f = run_visca_sim(dir, RunClock::kWall, false, 1.0);
+  const auto f = run_visca_sim(dir, hw::RunClock::kWall, false, 1.0);
   ASSERT_TRUE(f.contains("lens_truth")) << f.dump();
   EXPECT_NEAR(f["lens_truth"]["focal_length_m"]["left"]["last"].get<double>(), 0.012, 0.012 * 2e-3);
   if (!HasFailure()) std::filesystem::remove_all(dir);

@@ -22,7 +22,7 @@
 #include "hw/devsim/dynamixel_simulator.hpp"
 #include "hw/devsim/ptu_simulator.hpp"
 #include "model/config/yaml_config.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "run_test_support.hpp"
 
 namespace saccade::systems {

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "model/config/yaml_config.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "run_test_support.hpp"
 
 namespace saccade::systems {

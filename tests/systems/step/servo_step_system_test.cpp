@@ -15,7 +15,7 @@
 #include "model/config/yaml_config.hpp"
 #include "model/plants/dc_motor.hpp"
 #include "model/primitives/sources.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "systems/step/servo_step_system.hpp"
 #include "systems/step/step_response.hpp"
 #include "../runs/run_test_support.hpp"
@@ -72,7 +72,7 @@ TEST(ServoStepSystem, LockstepRunMatchesSimulateSampleBySample) {
   std::filesystem::create_directories(dir / "A");
   std::filesystem::create_directories(dir / "B");
   make_step_response_experiment(doc.root())->run(dir / "A");
-  load_loop_run(kConfigs + "run/pan_step_sim.yaml", RunClock::kLockstep)->run(dir / "B", 0.15);
+  load_loop_run(kConfigs + "run/pan_step_sim.yaml", hw::RunClock::kLockstep)->run(dir / "B", 0.15);
   const auto a = testing::read_csv_columns(dir / "A" / "log.csv");
   const auto b = testing::read_csv_columns(dir / "B" / "log.csv");
   for (const std::string& column : step::servo_step_log_columns()) {

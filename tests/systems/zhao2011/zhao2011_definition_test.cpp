@@ -22,7 +22,7 @@
 #include "model/config/yaml_config.hpp"
 #include "model/plants/pan_tilt_platform.hpp"
 #include "model/scene/camera_render_block.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "systems/zhao2011/zhao2011_definition.hpp"
 #include "../support/system_definition_support.hpp"
 

@@ -25,7 +25,7 @@
 #include <string>
 
 #include "model/config/yaml_config.hpp"
-#include "systems/runs/hardware_run.hpp"
+#include "systems/runs/loop_run.hpp"
 #include "systems/zhao2011/zhao2011_definition.hpp"
 #include "systems/zhao2011/zhao2011_metrics.hpp"
 #include "../runs/run_test_support.hpp"
@@ -68,7 +68,7 @@ struct Comparison {
 
 // Runs both and compares what both record: the angles at every cycle, and the summaries.
 Comparison compare(const std::filesystem::path& dir) {
-  load_loop_run((dir / "run.yaml").string(), RunClock::kLockstep)->run(dir, kDuration);
+  load_loop_run((dir / "run.yaml").string(), hw::RunClock::kLockstep)->run(dir, kDuration);
   const Zhao2011Config c = scene_config(dir);
   const Zhao2011Run sim = run_zhao2011(c, controller_options(c).use_prediction, false, "test");
   Comparison out;

@@ -1,5 +1,5 @@
 // The run clocks and the lockstep checks; see run_clock.hpp.
-#include "systems/runs/run_clock.hpp"
+#include "hw/run/run_clock.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include "hw/sim/sim_frame_source.hpp"
 #include "hw/zoom_focus_loop_device.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 std::string_view to_string(RunClock clock) { return clock == RunClock::kLockstep ? "lockstep" : "wall"; }
 
@@ -22,9 +22,9 @@ RunClock parse_run_clock(std::string_view text) {
   throw std::invalid_argument(fmt::format("--clock must be wall or lockstep, got '{}'", text));
 }
 
-std::unique_ptr<hw::Clock> make_run_clock(RunClock clock, double spin_margin) {
-  if (clock == RunClock::kLockstep) return std::make_unique<hw::LockstepClock>();
-  return std::make_unique<hw::SteadyClock>(hw::from_seconds(spin_margin));
+std::unique_ptr<Clock> make_run_clock(RunClock clock, double spin_margin) {
+  if (clock == RunClock::kLockstep) return std::make_unique<LockstepClock>();
+  return std::make_unique<SteadyClock>(from_seconds(spin_margin));
 }
 
 void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
@@ -46,28 +46,28 @@ void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& 
   }
 }
 
-void join_lockstep(hw::Clock& clock, const std::vector<hw::PanTiltLoopDevice*>& units, hw::camera::CameraSetDevice* cameras,
-                   const std::vector<hw::ZoomFocusLoopDevice*>& lenses) {
-  auto* lockstep = dynamic_cast<hw::LockstepClock*>(&clock);
+void join_lockstep(Clock& clock, const std::vector<PanTiltLoopDevice*>& units, camera::CameraSetDevice* cameras,
+                   const std::vector<ZoomFocusLoopDevice*>& lenses) {
+  auto* lockstep = dynamic_cast<LockstepClock*>(&clock);
   if (!lockstep) return;
-  std::vector<hw::LockstepSimulator*> joined;
+  std::vector<LockstepSimulator*> joined;
   auto join = [&](auto& device, const std::string& name, const char* what) {
-    auto* simulated = dynamic_cast<hw::LockstepSimulated*>(&device);
-    hw::LockstepSimulator* sim = simulated ? simulated->lockstep_simulator() : nullptr;
+    auto* simulated = dynamic_cast<LockstepSimulated*>(&device);
+    LockstepSimulator* sim = simulated ? simulated->lockstep_simulator() : nullptr;
     if (!sim) throw std::logic_error(fmt::format("lockstep: {} '{}' is not simulated", what, name));
     if (std::find(joined.begin(), joined.end(), sim) != joined.end()) return;
     sim->lockstep_start(lockstep->now());
     lockstep->add_participant(*sim);
     joined.push_back(sim);
   };
-  for (hw::PanTiltLoopDevice* u : units) join(u->unit(), u->name(), "pan-tilt unit");
-  for (hw::ZoomFocusLoopDevice* l : lenses) join(l->unit(), l->name(), "zoom-focus unit");
+  for (PanTiltLoopDevice* u : units) join(u->unit(), u->name(), "pan-tilt unit");
+  for (ZoomFocusLoopDevice* l : lenses) join(l->unit(), l->name(), "zoom-focus unit");
   if (!cameras) return;
   for (int i = 0; i < cameras->size(); ++i) {
-    auto* sim = dynamic_cast<hw::sim::SimFrameSource*>(&cameras->source(i));
+    auto* sim = dynamic_cast<sim::SimFrameSource*>(&cameras->source(i));
     if (!sim) throw std::logic_error(fmt::format("lockstep: camera '{}' is not simulated", cameras->source(i).name()));
     lockstep->add_participant(*sim);
   }
 }
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

@@ -1,5 +1,5 @@
 // Reading of the camera keys shared by the zhao2011 and oike2007 run kinds.
-#include "systems/runs/camera_set_config.hpp"
+#include "hw/run/camera_set_config.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "hw/camera/camera_uri.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 bool CameraSetConfig::any_simulated() const {
   for (const auto& c : cameras) {
@@ -24,7 +24,7 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
   for (const model::config::ConfigNode& c : root.children("cameras")) {
     const auto uri = c.get<std::string>("uri");
     // A malformed URI is a config error now, not a device error after other devices opened.
-    c.build("uri", [&] { (void)hw::camera::parse_camera_uri(uri); });
+    c.build("uri", [&] { (void)camera::parse_camera_uri(uri); });
     out.cameras.push_back({c.get<std::string>("name"), uri});
   }
   std::string listed;
@@ -39,9 +39,9 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
   if (const auto s = root.optional_child("camera_set")) {
     const std::string policy = s->get_or<std::string>("policy", "reuse_last");
     if (policy == "reuse_last") {
-      out.options.policy = hw::camera::MissingFramePolicy::kReuseLast;
+      out.options.policy = camera::MissingFramePolicy::kReuseLast;
     } else if (policy == "fail") {
-      out.options.policy = hw::camera::MissingFramePolicy::kFail;
+      out.options.policy = camera::MissingFramePolicy::kFail;
     } else {
       s->fail("policy", "must be reuse_last or fail");
     }
@@ -60,10 +60,10 @@ nlohmann::json camera_uri_figures(const CameraSetConfig& config) {
   return uris;
 }
 
-nlohmann::json camera_set_figures(const hw::camera::FrameSet& set) {
+nlohmann::json camera_set_figures(const camera::FrameSet& set) {
   return {{"reads", set.cycles()},
           {"reads_with_stale_frames", set.stale_cycles()},
-          {"worst_skew_s", hw::to_seconds(set.worst_skew())}};
+          {"worst_skew_s", to_seconds(set.worst_skew())}};
 }
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

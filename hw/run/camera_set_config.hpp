@@ -18,11 +18,11 @@
 #include "hw/camera/camera_set_device.hpp"
 #include "model/config/yaml_config.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 struct CameraSetConfig {
-  std::vector<hw::camera::CameraSpec> cameras;  ///< in the config's order
-  hw::camera::CameraSetOptions options;
+  std::vector<camera::CameraSpec> cameras;  ///< in the config's order
+  camera::CameraSetOptions options;
 
   /// Whether any camera is a `sim:` camera (needs a simulated world).
   [[nodiscard]] bool any_simulated() const;
@@ -37,6 +37,6 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
 /// summary.json's `cameras`: name -> URI.
 [[nodiscard]] nlohmann::json camera_uri_figures(const CameraSetConfig& config);
 /// summary.json's `camera_set`: reads, reads with a stale frame, the worst skew [s].
-[[nodiscard]] nlohmann::json camera_set_figures(const hw::camera::FrameSet& set);
+[[nodiscard]] nlohmann::json camera_set_figures(const camera::FrameSet& set);
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

@@ -1,23 +1,23 @@
 // Reads counters only (after the run, on the thread that ran it).
-#include "systems/runs/link_figures.hpp"
+#include "hw/run/link_figures.hpp"
 
 #include "hw/devsim/devsim_pan_tilt.hpp"
 #include "hw/pan_tilt_loop_device.hpp"
 #include "hw/ptu/ptu_device.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
-nlohmann::json link_figures(const std::vector<hw::LoopDevice*>& devices) {
+nlohmann::json link_figures(const std::vector<LoopDevice*>& devices) {
   nlohmann::json out = nlohmann::json::object();
-  for (hw::LoopDevice* dev : devices) {
-    auto* unit = dynamic_cast<hw::PanTiltLoopDevice*>(dev);
+  for (LoopDevice* dev : devices) {
+    auto* unit = dynamic_cast<PanTiltLoopDevice*>(dev);
     if (!unit) continue;
-    hw::PanTiltDevice* driver = &unit->unit();
-    auto* devsim = dynamic_cast<hw::devsim::DevsimPanTilt*>(driver);
+    PanTiltDevice* driver = &unit->unit();
+    auto* devsim = dynamic_cast<devsim::DevsimPanTilt*>(driver);
     if (devsim) driver = &devsim->driver();
-    const auto* ptu = dynamic_cast<const hw::ptu::PtuDevice*>(driver);
+    const auto* ptu = dynamic_cast<const ptu::PtuDevice*>(driver);
     if (!ptu) continue;
-    const hw::ptu::PtuCounters& c = ptu->counters();
+    const ptu::PtuCounters& c = ptu->counters();
     nlohmann::json figures = {{"driver",
                                {{"timeouts", c.timeouts},
                                 {"noise_lines", c.noise_lines},
@@ -26,7 +26,7 @@ nlohmann::json link_figures(const std::vector<hw::LoopDevice*>& devices) {
                                 {"resyncs", c.resyncs},
                                 {"reconnects", c.reconnects}}}};
     if (devsim && devsim->has_pty_simulator()) {
-      const hw::devsim::InjectedFaults f = devsim->simulator().injected();
+      const devsim::InjectedFaults f = devsim->simulator().injected();
       figures["injected"] = {{"drops", f.drops}, {"corrupts", f.corrupts}, {"disconnects", f.disconnects}, {"reconnects", f.reconnects}};
     }
     out[dev->name()] = std::move(figures);
@@ -34,4 +34,4 @@ nlohmann::json link_figures(const std::vector<hw::LoopDevice*>& devices) {
   return out;
 }
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

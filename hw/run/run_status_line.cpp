@@ -1,5 +1,5 @@
 // A condition variable (not a sleep) paces the thread so stop() returns at once.
-#include "systems/runs/run_status_line.hpp"
+#include "hw/run/run_status_line.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cstdio>
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 RunStatusLine::RunStatusLine(bool enabled, std::function<std::string()> format) : format_(std::move(format)) {
   if (enabled && format_ && isatty(STDOUT_FILENO)) thread_ = std::thread([this] { loop(); });
@@ -34,4 +34,4 @@ void RunStatusLine::loop() {
   }
 }
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

@@ -12,10 +12,10 @@
 
 #include "hw/loop_device.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 /// {<device name>: {driver: {...}, injected: {...}}} for every pan-tilt loop device whose
 /// driver is a PTU (real or simulated); units of other drivers are left out.
-[[nodiscard]] nlohmann::json link_figures(const std::vector<hw::LoopDevice*>& devices);
+[[nodiscard]] nlohmann::json link_figures(const std::vector<LoopDevice*>& devices);
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

@@ -13,17 +13,17 @@
 #include "hw/fixed_rate_loop.hpp"
 #include "hw/loop_stats.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 class LiveLoopProgress {
  public:
-  explicit LiveLoopProgress(hw::Nanoseconds period) : period_(period) {}
+  explicit LiveLoopProgress(Nanoseconds period) : period_(period) {}
 
   /// Loop thread: one executed cycle. The period error is that of the wake-up against the
   /// previous executed slot's, |(w_k - w_j) - (k - j) T|, so skipped slots are not errors.
-  void record(const hw::CycleRecord& r) noexcept {
+  void record(const CycleRecord& r) noexcept {
     if (previous_slot_ >= 0) {
-      const long long err = hw::period_error(r.slot, r.wake, previous_slot_, previous_wake_, period_).count();
+      const long long err = period_error(r.slot, r.wake, previous_slot_, previous_wake_, period_).count();
       long long seen = max_period_error_.load();
       while (err > seen && !max_period_error_.compare_exchange_weak(seen, err)) {
       }
@@ -54,10 +54,10 @@ class LiveLoopProgress {
   }
 
  private:
-  hw::Nanoseconds period_;
+  Nanoseconds period_;
   // Loop thread.
   long long previous_slot_ = -1;
-  hw::Nanoseconds previous_wake_{0};
+  Nanoseconds previous_wake_{0};
   // Status thread.
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
   long long last_cycles_ = 0;
@@ -66,4 +66,4 @@ class LiveLoopProgress {
   std::atomic<double> t_{0.0};
 };
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

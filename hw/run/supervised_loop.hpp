@@ -32,11 +32,11 @@
 #include "hw/safety/safety_supervisor.hpp"
 #include "hw/signal_stop.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 /// The host-side limits a pan-tilt unit is opened with: the supervisor's first pan and tilt
 /// axes (every kind gives all its units the same limits).
-[[nodiscard]] hw::PanTiltLimits host_limits(const hw::safety::SafetyConfig& safety);
+[[nodiscard]] PanTiltLimits host_limits(const safety::SafetyConfig& safety);
 
 /// OpenCV on one thread for the lifetime of this object (restored afterwards). With sim:
 /// cameras OpenCV's one shared worker pool would serve both the render threads and the loop's
@@ -55,18 +55,18 @@ class SerialOpenCvScope {
 
 /// Watches a supervised run besides the kind's log and run.log (the live view): every executed
 /// cycle (on the loop thread, under CycleObserver's rules), then the run's end.
-class RunWatcher : public hw::CycleObserver {
+class RunWatcher : public CycleObserver {
  public:
   /// After the run's last part (a recovery's restarts included), with its result.
-  virtual void on_run_end(const hw::LoopResult& result) = 0;
+  virtual void on_run_end(const LoopResult& result) = 0;
 };
 
 class SupervisedLoop {
  public:
   /// `devices` in loop order (not owned; they must outlive this). Without `safety` the loop
   /// runs with its guard rules only.
-  SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<hw::LoopDevice*> devices, hw::Clock& clock,
-                 const hw::LoopConfig& config, std::optional<hw::safety::SafetyConfig> safety);
+  SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<LoopDevice*> devices, Clock& clock,
+                 const LoopConfig& config, std::optional<safety::SafetyConfig> safety);
   ~SupervisedLoop();
   SupervisedLoop(const SupervisedLoop&) = delete;
   SupervisedLoop& operator=(const SupervisedLoop&) = delete;
@@ -82,14 +82,14 @@ class SupervisedLoop {
   /// safe stop by a device (not the supervisor's own trip) is latched in the supervisor too,
   /// unless the recovery policy restarts the run (class comment); the result is the last
   /// part's.
-  hw::LoopResult run_for(double seconds, hw::CycleObserver& observer);
+  LoopResult run_for(double seconds, CycleObserver& observer);
 
-  [[nodiscard]] hw::FixedRateLoop& loop() { return loop_; }
-  [[nodiscard]] const hw::FixedRateLoop& loop() const { return loop_; }
+  [[nodiscard]] FixedRateLoop& loop() { return loop_; }
+  [[nodiscard]] const FixedRateLoop& loop() const { return loop_; }
   /// @throws std::logic_error if the loop runs without a supervisor.
-  [[nodiscard]] const hw::safety::SafetySupervisor& supervisor() const;
+  [[nodiscard]] const safety::SafetySupervisor& supervisor() const;
   /// The supervisor, or nullptr when the loop runs without one.
-  [[nodiscard]] const hw::safety::SafetySupervisor* supervisor_if_any() const { return supervisor_; }
+  [[nodiscard]] const safety::SafetySupervisor* supervisor_if_any() const { return supervisor_; }
   [[nodiscard]] long long run_log_records() const { return run_log_ ? run_log_->records() : 0; }
 
   /// Writes `out_dir`/loop_stats.json and prints the loop statistics.
@@ -101,7 +101,7 @@ class SupervisedLoop {
   [[nodiscard]] nlohmann::json recovery_figures() const;
   /// Called last, after the kind has written its outputs: prints a latched safety fault and
   /// @throws std::runtime_error if the loop safe-stopped (exit code 1 from `saccade run`).
-  void finish(const hw::LoopResult& result) const;
+  void finish(const LoopResult& result) const;
 
  private:
   class AllObservers;
@@ -114,21 +114,21 @@ class SupervisedLoop {
     double wait_s = 0.0;     ///< wall time from the stop to the restart (or giving up)
     std::string last_error;  ///< the last failed attempt's reason ("" if the first worked)
   };
-  [[nodiscard]] bool recoverable(const hw::LoopResult& result) const;
+  [[nodiscard]] bool recoverable(const LoopResult& result) const;
   /// The explicit resets, configure and activate, retried per the policy. True: restarted.
   bool restart(RecoveryEvent& event);
   bool try_start(std::string& why);
 
-  hw::SignalStop signals_;
-  hw::FixedRateLoop loop_;
-  hw::safety::SafetySupervisor* supervisor_ = nullptr;  // owned by loop_
-  std::unique_ptr<hw::runlog::LoopRunLog> run_log_;
+  SignalStop signals_;
+  FixedRateLoop loop_;
+  safety::SafetySupervisor* supervisor_ = nullptr;  // owned by loop_
+  std::unique_ptr<runlog::LoopRunLog> run_log_;
   std::unique_ptr<AllObservers> observers_;
   std::vector<std::unique_ptr<RunWatcher>> watchers_;
 
-  hw::safety::RecoveryPolicy recovery_;
+  safety::RecoveryPolicy recovery_;
   std::vector<RecoveryEvent> events_;
   long restarts_ = 0;
 };
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

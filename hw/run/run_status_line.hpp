@@ -9,7 +9,7 @@
 #include <string>
 #include <thread>
 
-namespace saccade::systems {
+namespace saccade::hw {
 
 class RunStatusLine {
  public:
@@ -30,4 +30,4 @@ class RunStatusLine {
   bool done_ = false;
 };
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

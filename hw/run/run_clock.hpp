@@ -1,7 +1,7 @@
 // Which clock a `saccade run` loop runs on (`--clock wall|lockstep`) and what a lockstep run
 // needs around its devices (DESIGN.md section 8, docs/fixed-rate-loop.md):
-//   wall      hw::SteadyClock: absolute deadlines in real time, for real devices (the default);
-//   lockstep  hw::LockstepClock: the simulated world's time. Only simulated devices may take
+//   wall      SteadyClock: absolute deadlines in real time, for real devices (the default);
+//   lockstep  LockstepClock: the simulated world's time. Only simulated devices may take
 //             part: `sim:` cameras, devsim+ pan-tilt and zoom-focus units (devsim+ptu:,
 //             devsim+dynamixel:, devsim+visca:, devsim+visca-ip:), the simulated motor. A config that
 //             names a real device is refused when it is read (exit 2, naming the key and the
@@ -18,14 +18,12 @@
 #include "model/config/yaml_config.hpp"
 
 namespace saccade::hw {
+
 class PanTiltLoopDevice;
 class ZoomFocusLoopDevice;
 namespace camera {
 class CameraSetDevice;
 }
-}  // namespace saccade::hw
-
-namespace saccade::systems {
 
 enum class RunClock { kWall, kLockstep };
 
@@ -35,7 +33,7 @@ enum class RunClock { kWall, kLockstep };
 [[nodiscard]] RunClock parse_run_clock(std::string_view text);
 
 /// The loop's clock: a SteadyClock with `spin_margin` [s] (wall) or a LockstepClock at 0.
-[[nodiscard]] std::unique_ptr<hw::Clock> make_run_clock(RunClock clock, double spin_margin);
+[[nodiscard]] std::unique_ptr<Clock> make_run_clock(RunClock clock, double spin_margin);
 
 /// Lockstep only: fails `node`.`key` unless `uri` is a simulated pan-tilt or zoom-focus unit (devsim+...).
 void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
@@ -49,7 +47,7 @@ void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& 
 /// unit and a lens), then the cameras (motion before the frames that see it). Call after the
 /// devices are built and before the loop starts.
 /// @throws std::logic_error for a device that is not simulated (the config check refuses those).
-void join_lockstep(hw::Clock& clock, const std::vector<hw::PanTiltLoopDevice*>& units, hw::camera::CameraSetDevice* cameras,
-                   const std::vector<hw::ZoomFocusLoopDevice*>& lenses = {});
+void join_lockstep(Clock& clock, const std::vector<PanTiltLoopDevice*>& units, camera::CameraSetDevice* cameras,
+                   const std::vector<ZoomFocusLoopDevice*>& lenses = {});
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

@@ -1,5 +1,5 @@
 // The shared set-up and outputs of the `saccade run` kinds (supervised_loop.hpp).
-#include "systems/runs/supervised_loop.hpp"
+#include "hw/run/supervised_loop.hpp"
 
 #include <fmt/format.h>
 #include <malloc.h>
@@ -11,11 +11,9 @@
 
 #include "hw/loop_stats.hpp"
 
-namespace saccade::systems {
+namespace saccade::hw {
 
-namespace safety = hw::safety;
-
-hw::PanTiltLimits host_limits(const safety::SafetyConfig& config) {
+PanTiltLimits host_limits(const safety::SafetyConfig& config) {
   if (config.axes.size() < 2) throw std::logic_error("host_limits: the safety config has no pan and tilt axes");
   const auto& pan = config.axes[0].limits;
   const auto& tilt = config.axes[1].limits;
@@ -29,24 +27,24 @@ SerialOpenCvScope::SerialOpenCvScope(bool serial) : saved_(cv::getNumThreads()) 
 SerialOpenCvScope::~SerialOpenCvScope() { cv::setNumThreads(saved_); }
 
 /// Forwards each cycle to the kind's log, to run.log and to the watchers.
-class SupervisedLoop::AllObservers final : public hw::CycleObserver {
+class SupervisedLoop::AllObservers final : public CycleObserver {
  public:
-  AllObservers(hw::CycleObserver& kind, hw::CycleObserver& run_log, const std::vector<std::unique_ptr<RunWatcher>>& watchers)
+  AllObservers(CycleObserver& kind, CycleObserver& run_log, const std::vector<std::unique_ptr<RunWatcher>>& watchers)
       : kind_(kind), run_log_(run_log), watchers_(watchers) {}
-  void on_cycle(const hw::CycleRecord& r, const model::DiagramContext& ctx, const std::vector<hw::LoopDevice*>& d) noexcept override {
+  void on_cycle(const CycleRecord& r, const model::DiagramContext& ctx, const std::vector<LoopDevice*>& d) noexcept override {
     kind_.on_cycle(r, ctx, d);
     run_log_.on_cycle(r, ctx, d);
     for (const auto& w : watchers_) w->on_cycle(r, ctx, d);
   }
 
  private:
-  hw::CycleObserver& kind_;
-  hw::CycleObserver& run_log_;
+  CycleObserver& kind_;
+  CycleObserver& run_log_;
   const std::vector<std::unique_ptr<RunWatcher>>& watchers_;
 };
 
-SupervisedLoop::SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<hw::LoopDevice*> devices,
-                               hw::Clock& clock, const hw::LoopConfig& config, std::optional<safety::SafetyConfig> safety)
+SupervisedLoop::SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, std::vector<LoopDevice*> devices,
+                               Clock& clock, const LoopConfig& config, std::optional<safety::SafetyConfig> safety)
     : loop_(std::move(diagram), std::move(devices), clock, config) {
   if (safety) {
     recovery_ = safety->recovery;
@@ -54,7 +52,7 @@ SupervisedLoop::SupervisedLoop(std::shared_ptr<const model::Diagram> diagram, st
     supervisor_ = owned.get();
     loop_.add_filter(std::move(owned));
   }
-  loop_.set_stop_flag(&hw::SignalStop::flag());
+  loop_.set_stop_flag(&SignalStop::flag());
 }
 
 SupervisedLoop::~SupervisedLoop() = default;
@@ -66,7 +64,7 @@ void SupervisedLoop::start(const std::string& what, const std::filesystem::path&
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{}: {} (nothing was moved)", what, e.what()));
   }
-  run_log_ = std::make_unique<hw::runlog::LoopRunLog>((out_dir / "run.log").string(), loop_.diagram());
+  run_log_ = std::make_unique<runlog::LoopRunLog>((out_dir / "run.log").string(), loop_.diagram());
 }
 
 void SupervisedLoop::watch(std::unique_ptr<RunWatcher> watcher) {
@@ -74,12 +72,12 @@ void SupervisedLoop::watch(std::unique_ptr<RunWatcher> watcher) {
   watchers_.push_back(std::move(watcher));
 }
 
-hw::LoopResult SupervisedLoop::run_for(double seconds, hw::CycleObserver& observer) {
+LoopResult SupervisedLoop::run_for(double seconds, CycleObserver& observer) {
   if (!run_log_) throw std::logic_error("SupervisedLoop::run_for before start()");
   observers_ = std::make_unique<AllObservers>(observer, *run_log_, watchers_);
   loop_.set_observer(observers_.get());
   const long long slots = loop_.slots_for(seconds);
-  hw::LoopResult result = loop_.run(slots);
+  LoopResult result = loop_.run(slots);
   while (recoverable(result)) {
     RecoveryEvent event;
     event.t = result.t;
@@ -102,15 +100,15 @@ hw::LoopResult SupervisedLoop::run_for(double seconds, hw::CycleObserver& observ
   // A device's safe stop (a tripped servo bus watchdog, a lost link, ...) is latched in the
   // supervisor as well, so its state, summary and verdict show it and it needs the same
   // explicit reset as the supervisor's own trips.
-  if (supervisor_ && result.safe_stop() && result.reason != hw::StopReason::kGuard) {
+  if (supervisor_ && result.safe_stop() && result.reason != StopReason::kGuard) {
     supervisor_->latch(fmt::format("{}{}{}", result.device, result.device.empty() ? "" : ": ", result.message));
   }
   for (const auto& w : watchers_) w->on_run_end(result);
   return result;
 }
 
-bool SupervisedLoop::recoverable(const hw::LoopResult& result) const {
-  const bool device_stop = result.reason == hw::StopReason::kDeviceFault || result.reason == hw::StopReason::kDeviceErrors;
+bool SupervisedLoop::recoverable(const LoopResult& result) const {
+  const bool device_stop = result.reason == StopReason::kDeviceFault || result.reason == StopReason::kDeviceErrors;
   return supervisor_ && recovery_.enabled() && restarts_ < recovery_.max_restarts && device_stop &&
          safety::RecoveryPolicy::is_link_loss(result.message);
 }
@@ -142,12 +140,12 @@ bool SupervisedLoop::restart(RecoveryEvent& event) {
 // and each faulted device's; then the lifecycle start-up, as at the run's start.
 bool SupervisedLoop::try_start(std::string& why) {
   supervisor_->reset_fault();
-  for (hw::LoopDevice* dev : loop_.devices()) {
-    if (dev->state() == hw::DeviceState::kFault) (void)dev->reset();
+  for (LoopDevice* dev : loop_.devices()) {
+    if (dev->state() == DeviceState::kFault) (void)dev->reset();
   }
-  for (hw::LoopDevice* dev : loop_.devices()) {
-    if (dev->state() != hw::DeviceState::kUnconfigured) continue;
-    const hw::Status s = dev->configure();
+  for (LoopDevice* dev : loop_.devices()) {
+    if (dev->state() != DeviceState::kUnconfigured) continue;
+    const Status s = dev->configure();
     if (!s.ok()) {
       why = fmt::format("device '{}': configure failed: {}", dev->name(), s.message);
       return false;
@@ -168,8 +166,8 @@ const safety::SafetySupervisor& SupervisedLoop::supervisor() const {
 }
 
 void SupervisedLoop::write_loop_stats(const std::filesystem::path& out_dir) const {
-  hw::write_loop_stats_json(loop_.stats(), (out_dir / "loop_stats.json").string());
-  fmt::print("{}\n", hw::format_loop_stats(loop_.stats()));
+  write_loop_stats_json(loop_.stats(), (out_dir / "loop_stats.json").string());
+  fmt::print("{}\n", format_loop_stats(loop_.stats()));
 }
 
 nlohmann::json SupervisedLoop::supervisor_figures() const {
@@ -204,7 +202,7 @@ nlohmann::json SupervisedLoop::recovery_figures() const {
           {"events", std::move(events)}};
 }
 
-void SupervisedLoop::finish(const hw::LoopResult& result) const {
+void SupervisedLoop::finish(const LoopResult& result) const {
   if (supervisor_ && supervisor_->faulted()) {
     fmt::print(stderr,
                "SAFETY FAULT (latched): {}\n  The units were halted. The supervisor stays in fault until reset "
@@ -212,9 +210,9 @@ void SupervisedLoop::finish(const hw::LoopResult& result) const {
                supervisor_->fault_message());
   }
   if (result.safe_stop()) {
-    throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", hw::to_string(result.reason), result.t,
+    throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", to_string(result.reason), result.t,
                                          result.device, result.message));
   }
 }
 
-}  // namespace saccade::systems
+}  // namespace saccade::hw

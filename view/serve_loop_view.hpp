@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "systems/runs/supervised_loop.hpp"
+#include "hw/run/supervised_loop.hpp"
 #include "view/live_view_options.hpp"
 #include "view/live_view_source.hpp"
 
@@ -16,7 +16,7 @@ namespace saccade::view {
 /// With `options`, serves a live view of `loop`'s run from here on; without, does nothing.
 /// Call after constructing the loop and before its run_for().
 /// @throws std::runtime_error if the view's address cannot be bound.
-void serve_loop_view(systems::SupervisedLoop& loop, const std::optional<LiveViewOptions>& options, std::string title,
+void serve_loop_view(hw::SupervisedLoop& loop, const std::optional<LiveViewOptions>& options, std::string title,
                      std::unique_ptr<LiveViewSource> source);
 
 }  // namespace saccade::view

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "model/diagram.hpp"
-#include "systems/runs/run_clock.hpp"
+#include "hw/run/run_clock.hpp"
 #include "view/live_view_options.hpp"
 
 namespace saccade::systems {
@@ -33,6 +33,6 @@ class LoopRun : public view::LiveViewRequest {
 
 /// Reads the config for a loop on `clock` (run_clock.hpp: with kLockstep a config that names a
 /// real device is refused here). @throws model::config::ConfigError naming file and key.
-std::unique_ptr<LoopRun> load_loop_run(const std::string& config_path, RunClock clock = RunClock::kWall);
+std::unique_ptr<LoopRun> load_loop_run(const std::string& config_path, hw::RunClock clock = hw::RunClock::kWall);
 
 }  // namespace saccade::systems

@@ -8,8 +8,8 @@
 
 namespace saccade::systems {
 
-std::unique_ptr<LoopRun> load_loop_run(const std::string& config_path, RunClock clock) {
-  using Factory = std::function<std::unique_ptr<LoopRun>(const model::config::ConfigNode&, RunClock)>;
+std::unique_ptr<LoopRun> load_loop_run(const std::string& config_path, hw::RunClock clock) {
+  using Factory = std::function<std::unique_ptr<LoopRun>(const model::config::ConfigNode&, hw::RunClock)>;
   static const std::map<std::string, Factory> kinds = {
       {"servo_step", make_servo_step_run},
       {"pan_tilt_velocity", make_pan_tilt_velocity_run},

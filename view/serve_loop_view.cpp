@@ -1,5 +1,5 @@
 // The live view as a watcher of a supervised run; see serve_loop_view.hpp.
-#include "systems/runs/serve_loop_view.hpp"
+#include "view/serve_loop_view.hpp"
 
 #include <fmt/format.h>
 
@@ -9,9 +9,9 @@ namespace saccade::view {
 
 namespace {
 
-class LoopViewWatcher final : public systems::RunWatcher {
+class LoopViewWatcher final : public hw::RunWatcher {
  public:
-  LoopViewWatcher(const LiveViewOptions& options, std::string title, systems::SupervisedLoop& loop,
+  LoopViewWatcher(const LiveViewOptions& options, std::string title, hw::SupervisedLoop& loop,
                   std::unique_ptr<LiveViewSource> source)
       : source_(std::move(source)),
         view_(options, std::move(title), loop.loop().devices(), loop.loop().period(), *source_, loop.supervisor_if_any()) {}
@@ -37,7 +37,7 @@ class LoopViewWatcher final : public systems::RunWatcher {
 
 }  // namespace
 
-void serve_loop_view(systems::SupervisedLoop& loop, const std::optional<LiveViewOptions>& options, std::string title,
+void serve_loop_view(hw::SupervisedLoop& loop, const std::optional<LiveViewOptions>& options, std::string title,
                      std::unique_ptr<LiveViewSource> source) {
   if (!options) return;
   loop.watch(std::make_unique<LoopViewWatcher>(*options, std::move(title), loop, std::move(source)));
