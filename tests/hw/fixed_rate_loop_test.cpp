@@ -143,28 +143,10 @@ TEST(FixedRateLoop, OverrunSkipSkipsWholePeriods) {
   EXPECT_EQ(loop.context().state(diagram->block_index("half")).xd[0], 4.0);
   EXPECT_EQ(dev->commands_seen[1][6], 3.0);
   EXPECT_EQ(loop.stats().execution_time.max(), 2500us);
-}
 
-// The loop steps its diagram through model::DiscreteStepper: driving a stepper by hand at the
-// instants the loop executed (start at 0, resume_at each later one) leaves the 1 ms and 2 ms
-// blocks in exactly the state the loop left them in after a skip of slots 4 and 5.
-TEST(FixedRateLoop, StepsTheDiagramAsTheSharedStepperDoes) {
-  const double T = 0.001;
-  DiagramBuilder b;
-  b.add<TimeProbe>("probe", Period{T, 0.0});
-  b.add<TimeProbe>("half", Period{2 * T, T}, "t2");  // instants 1, 3, 5, 7, 9 ms
-  b.export_output("t", "probe.t");
-  b.export_output("count", "half.count");
-  auto diagram = b.build();
-  FakeClock clock;
-  auto dev = probe_device();
-  dev->hook = [&clock](long long n) { clock.advance(n == 3 ? 2500us : 0us); };
-  FixedRateLoop loop(diagram, {dev.get()}, clock, config_for(T, OverrunPolicy::kSkip));
-  loop.configure();
-  loop.activate();
-  loop.run(10);
-  ASSERT_EQ(loop.stats().skipped_periods, 2);
-
+  // The loop steps its diagram through model::DiscreteStepper: a stepper driven by hand at the
+  // instants the loop executed (start at the first, resume_at each later one) leaves both blocks
+  // in exactly the loop's state.
   model::DiagramContext ctx = diagram->create_context();
   model::DiscreteStepper stepper(*diagram);
   for (size_t i = 0; i < dev->reads_t.size(); ++i) {
@@ -180,8 +162,6 @@ TEST(FixedRateLoop, StepsTheDiagramAsTheSharedStepperDoes) {
     const int block = diagram->block_index(name);
     EXPECT_EQ(loop.context().state(block).xd, ctx.state(block).xd) << name;
   }
-  // By hand: "half" ran at 1 and 3 ms, its 5 ms instant fell in the skip, then 7 and 9 ms.
-  EXPECT_EQ(ctx.state(diagram->block_index("half")).xd[0], 4.0);
 }
 
 TEST(FixedRateLoop, OverrunCatchUpRunsMissedCyclesBackToBack) {

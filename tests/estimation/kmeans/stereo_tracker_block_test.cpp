@@ -136,6 +136,16 @@ std::array<cv::Mat, 2> disc_pair(int right_row) {
   return frames;
 }
 
+// Both cameras initialised by points (the disc's centre) or by a box around the disc.
+StereoTrackerParams initialised_by(TrackerInitialisation::Mode mode) {
+  auto p = pair_params(CouplingMethod::kRelativeReliability);
+  for (auto& init : p.initialisation) {
+    init.mode = mode;
+    init.box = cv::Rect(66, 46, 28, 28);
+  }
+  return p;
+}
+
 // The block alone in a diagram, its inputs exported (frames, zero angles, f = 10 mm).
 std::shared_ptr<const model::Diagram> tracker_diagram(const StereoTrackerParams& p) {
   model::DiagramBuilder b;
@@ -159,11 +169,7 @@ void feed(model::DiagramContext& ctx, const std::array<cv::Mat, 2>& frames) {
 // on the first frame (initialisation) and on the next.
 TEST(StereoTrackerBlock, OneStepForOutputAndUpdateEqualsTheTwoCalls) {
   for (const auto mode : {TrackerInitialisation::Mode::kPoints, TrackerInitialisation::Mode::kBox}) {
-    auto p = pair_params(CouplingMethod::kRelativeReliability);
-    for (auto& init : p.initialisation) {
-      init.mode = mode;
-      init.box = cv::Rect(66, 46, 28, 28);
-    }
+    const StereoTrackerParams p = initialised_by(mode);
     auto d = tracker_diagram(p);
     const StereoTrackerBlock& block = dynamic_cast<const StereoTrackerBlock&>(d->block(0));
     model::DiagramContext ctx = d->create_context();
@@ -217,11 +223,7 @@ TEST(StereoTrackerBlock, InitialisationTheFirstFrameWouldRefuseIsRefusedAtConstr
 TEST(StereoTrackerBlock, FirstFrameInitialisationAndStepDoNotAllocate) {
   SACCADE_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   for (const auto mode : {TrackerInitialisation::Mode::kPoints, TrackerInitialisation::Mode::kBox}) {
-    auto p = pair_params(CouplingMethod::kRelativeReliability);
-    for (auto& init : p.initialisation) {
-      init.mode = mode;
-      init.box = cv::Rect(66, 46, 28, 28);
-    }
+    const StereoTrackerParams p = initialised_by(mode);
     auto d = tracker_diagram(p);
     model::DiagramContext ctx = d->create_context();
     model::DiscreteStepper stepper(*d);
