@@ -43,6 +43,19 @@ TEST(YamlConfig, UnknownKeysAreErrors) {
   EXPECT_EQ(error_of([&] { doc.check_all_used(); }), "axis.yaml: servo.kpp: unknown key (also unknown: extra)");
 }
 
+// A key renamed by the config convention (docs/configs.md) is refused naming the new key; the
+// new key reads as usual.
+TEST(YamlConfig, RenamedKeyIsRefusedNamingTheNewOne) {
+  auto old_doc = ConfigDocument::load_string("camera:\n  frame_rate_hz: 500\n", "zhao.yaml");
+  EXPECT_EQ(error_of([&] { old_doc.root().child("camera").refuse_renamed("frame_rate_hz", "frame_rate"); }),
+            "zhao.yaml: camera.frame_rate_hz: renamed to 'frame_rate' (docs/configs.md)");
+  auto new_doc = ConfigDocument::load_string("camera:\n  frame_rate: 500\n", "zhao.yaml");
+  const ConfigNode camera = new_doc.root().child("camera");
+  camera.refuse_renamed("frame_rate_hz", "frame_rate");
+  EXPECT_EQ(camera.get<double>("frame_rate"), 500.0);
+  EXPECT_NO_THROW(new_doc.check_all_used());
+}
+
 // The one error shape, FILE: dotted.key: message, for what a constructor refuses: the reader that
 // read the values names the node (issue 11 item 7).
 TEST(YamlConfig, BuildReportsAConstructorsRefusalAgainstTheNode) {

@@ -43,7 +43,7 @@ TEST(SimulatedWorldConfig, ZhaoWorldHasTheFourCamerasOfTheConfig) {
     const hw::sim::SimCamera& c = world->cameras()[static_cast<size_t>(i)];
     EXPECT_EQ(c.name, "cam" + std::to_string(i + 1));
     EXPECT_EQ(c.render.camera_number, i + 1);
-    EXPECT_DOUBLE_EQ(c.render.frame_period, 1.0 / 500.0);  // camera.frame_rate_hz: 500
+    EXPECT_DOUBLE_EQ(c.render.frame_period, 1.0 / 500.0);  // camera.frame_rate: 500
     EXPECT_DOUBLE_EQ(c.render.exposure, 0.001);            // camera.exposure_s
     EXPECT_EQ(c.render.sensor.width, 512);                 // camera_head.yaml sensor
     EXPECT_EQ(c.render.sensor.height, 512);

@@ -65,5 +65,16 @@ TEST(Zhao2011ConfigErrors, BlockRefusalNamesFileAndKey) {
   EXPECT_EQ(e, file + ": velocity_observer.bandwidth_hz: velocity observer bandwidth_hz must be finite and > 0 (got -40)");
 }
 
+// The keys the config convention renamed (docs/configs.md) are refused naming the new key.
+TEST(Zhao2011ConfigErrors, RenamedKeysNameTheirNewKey) {
+  std::string file;
+  std::string e = error_for("  frame_rate: 500", "  frame_rate_hz: 500", file);
+  EXPECT_EQ(e, file + ": camera.frame_rate_hz: renamed to 'frame_rate' (docs/configs.md)");
+  e = error_for("  exposure: 0.001", "  exposure_s: 0.001", file);
+  EXPECT_EQ(e, file + ": camera.exposure_s: renamed to 'exposure' (docs/configs.md)");
+  e = error_for("scene:\n", "scene:\n  background_distance_m: 1.5\n", file);
+  EXPECT_EQ(e, file + ": scene.background_distance_m: renamed to 'background.distance' (docs/configs.md)");
+}
+
 }  // namespace
 }  // namespace saccade::systems::zhao2011
