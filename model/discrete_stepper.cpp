@@ -2,6 +2,7 @@
 #include "model/discrete_stepper.hpp"
 
 #include <algorithm>
+#include <cstddef>
 
 namespace saccade::model {
 

@@ -1,7 +1,7 @@
 // What a run does after a safe stop caused by a lost device link (`safety.recovery:` of a run
 // config; docs/safety.md, "Recovery after a lost link"). Off by default: a safe stop ends the
 // run, its fault latched, as everywhere else. With max_restarts > 0 the run harness
-// (systems/runs/supervised_loop.hpp) logs the safe stop, then makes the explicit reset the
+// (hw/run/supervised_loop.hpp) logs the safe stop, then makes the explicit reset the
 // latched fault needs (the supervisor's reset_fault(), each faulted device's reset()),
 // configures and activates the devices again (the PTU's start-up sequence, ending halted), and
 // resumes the loop on its time base. Only a stop whose device reported "link lost" is
