@@ -14,6 +14,7 @@
 #include "hw/simulated_motor_device.hpp"
 #include "loop_test_support.hpp"
 #include "model/diagram_builder.hpp"
+#include "model/discrete_stepper.hpp"
 
 namespace saccade::hw {
 namespace {
@@ -142,6 +143,25 @@ TEST(FixedRateLoop, OverrunSkipSkipsWholePeriods) {
   EXPECT_EQ(loop.context().state(diagram->block_index("half")).xd[0], 4.0);
   EXPECT_EQ(dev->commands_seen[1][6], 3.0);
   EXPECT_EQ(loop.stats().execution_time.max(), 2500us);
+
+  // The loop steps its diagram through model::DiscreteStepper: a stepper driven by hand at the
+  // instants the loop executed (start at the first, resume_at each later one) leaves both blocks
+  // in exactly the loop's state.
+  model::DiagramContext ctx = diagram->create_context();
+  model::DiscreteStepper stepper(*diagram);
+  for (size_t i = 0; i < dev->reads_t.size(); ++i) {
+    const double t = dev->reads_t[i];
+    if (i == 0) {
+      stepper.start(t, ctx);
+    } else {
+      stepper.resume_at(t);
+    }
+    stepper.step(t, ctx, {});
+  }
+  for (const char* name : {"probe", "half"}) {
+    const int block = diagram->block_index(name);
+    EXPECT_EQ(loop.context().state(block).xd, ctx.state(block).xd) << name;
+  }
 }
 
 TEST(FixedRateLoop, OverrunCatchUpRunsMissedCyclesBackToBack) {
