@@ -7,6 +7,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 #include <type_traits>
 #include <vector>
 
@@ -76,14 +79,20 @@ const cv::Mat& PrefilteredPlaneTexture::rgba() const {
   return rgba_;
 }
 
-const cv::Mat& PrefilteredPlaneTexture::plane(int k) const {
+const cv::Mat& PrefilteredPlaneTexture::planes() const {
   std::call_once(planes_once_, [this] {
-    for (auto& p : planes_) p = cv::Mat::zeros(rows() + 2, cols() + 1, CV_32FC1);
-    prefix_sums(filtered_, [this](int j, int i, const double* s) {
-      for (int c = 0; c < 3; ++c) planes_[c].ptr<float>(j)[i] = static_cast<float>(s[c]);
+    const int padded_rows = rows() + 2;
+    planes_ = cv::Mat::zeros(3 * padded_rows, cols() + 1, CV_32FC1);
+    prefix_sums(filtered_, [this, padded_rows](int j, int i, const double* s) {
+      for (int c = 0; c < 3; ++c) planes_.ptr<float>(c * padded_rows + j)[i] = static_cast<float>(s[c]);
     });
   });
-  return planes_[k];
+  return planes_;
+}
+
+cv::Mat PrefilteredPlaneTexture::plane(int k) const {
+  const int padded_rows = rows() + 2;
+  return planes().rowRange(k * padded_rows, (k + 1) * padded_rows);
 }
 
 Eigen::Matrix3d plane_texture_map(const BackgroundSettings& s, const cv::Size& texture_size, const Eigen::Isometry3d& X_WC) {
@@ -170,6 +179,118 @@ Table<E> table_of(const cv::Mat& m, const PrefilteredPlaneTexture& t) {
   return {m.ptr<float>(0), m.ptr<float>(1) - m.ptr<float>(0), t.cols(), t.rows()};
 }
 
+
+// The one-channel (Bayer) row, 8 pixels at a time with AVX2 and FMA: the same segment ends,
+// one-piece test, indices and weights as the portable loop in integrate_plane, and the eight
+// prefix-sum loads as gathers from the three planes (one buffer; lane l reads the plane of
+// column c + l's filter). Writes m for one-piece pixels and 0 for the others, the segment ends
+// of every pixel, and general[c] = 1 where a seen pixel's segment crosses texture rows (the
+// caller takes those along segment_mean). n is a multiple of 8 (the buffers are padded).
+struct OneChannelRow {
+  const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
+  const float* h1;
+  const float* x;  // ray (x, y, 1) of each pixel
+  const float* y;
+  int n;
+  const float* base;          // planes() data
+  std::int32_t offset[2];     // plane start (floats) of even and odd columns' channels
+  std::int32_t stride;        // floats from one padded row to the next
+  float cols, rows, limit, shade, min_w, max_piece_rows;
+  std::int32_t last_i, last_j;
+};
+
+#if defined(__x86_64__)
+#define SACCADE_PLANE_AVX2 1
+#define SACCADE_AVX2 __attribute__((target("avx2,fma")))
+// Helpers of the AVX2 row (a lambda would not inherit the target attribute).
+// 1 / x to about 1e-7 relative: the 12-bit estimate and one Newton step (a division costs more).
+SACCADE_AVX2 inline __m256 reciprocal_avx2(__m256 x) {
+  const __m256 r = _mm256_rcp_ps(x);
+  return _mm256_mul_ps(r, _mm256_fnmadd_ps(x, r, _mm256_set1_ps(2.0f)));
+}
+SACCADE_AVX2 inline __m256 clamp_avx2(__m256 v, __m256 lo, __m256 hi) { return _mm256_min_ps(_mm256_max_ps(v, lo), hi); }
+// P[idx] + f (P[idx + 1] - P[idx]) per lane: each adjacent pair (P[idx], P[idx + 1]) is one 64-bit
+// gather element (half the gathers of loading them one by one), deinterleaved afterwards.
+SACCADE_AVX2 inline __m256 lerp_gather_avx2(const float* base, __m256i idx, __m256 f) {
+  const auto* pairs = reinterpret_cast<const double*>(base);
+  // (The masked form: the unmasked one trips GCC 12's -Wmaybe-uninitialized in its own header.)
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), none = _mm256_setzero_pd();
+  const __m256 p03 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(idx), all, 4));
+  const __m256 p47 = _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(idx, 1), all, 4));
+  // shuffle_ps takes lanes (0 1 4 5 | 2 3 6 7); the 64-bit permute restores 0..7.
+  const __m256 lo = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(p03, p47, 0x88)), 0xD8));
+  const __m256 hi = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(p03, p47, 0xDD)), 0xD8));
+  return _mm256_fmadd_ps(f, _mm256_sub_ps(hi, lo), lo);
+}
+
+SACCADE_AVX2 void one_channel_row_avx2(const OneChannelRow& q, float* out, float* u0, float* v0,
+                                                                float* u1, float* v1, std::uint8_t* general) {
+  const __m256 a00 = _mm256_set1_ps(q.h0[0]), a01 = _mm256_set1_ps(q.h0[1]), a02 = _mm256_set1_ps(q.h0[2]);
+  const __m256 a10 = _mm256_set1_ps(q.h0[3]), a11 = _mm256_set1_ps(q.h0[4]), a12 = _mm256_set1_ps(q.h0[5]);
+  const __m256 a20 = _mm256_set1_ps(q.h0[6]), a21 = _mm256_set1_ps(q.h0[7]), a22 = _mm256_set1_ps(q.h0[8]);
+  const __m256 b00 = _mm256_set1_ps(q.h1[0]), b01 = _mm256_set1_ps(q.h1[1]), b02 = _mm256_set1_ps(q.h1[2]);
+  const __m256 b10 = _mm256_set1_ps(q.h1[3]), b11 = _mm256_set1_ps(q.h1[4]), b12 = _mm256_set1_ps(q.h1[5]);
+  const __m256 b20 = _mm256_set1_ps(q.h1[6]), b21 = _mm256_set1_ps(q.h1[7]), b22 = _mm256_set1_ps(q.h1[8]);
+  const __m256 zero = _mm256_setzero_ps(), half_v = _mm256_set1_ps(0.5f), one_v = _mm256_set1_ps(1.0f);
+  const __m256 min_w = _mm256_set1_ps(q.min_w), lim = _mm256_set1_ps(q.limit), neg_lim = _mm256_set1_ps(-q.limit);
+  const __m256 cols = _mm256_set1_ps(q.cols), rows1 = _mm256_set1_ps(q.rows + 1.0f);
+  const __m256 max_rows = _mm256_set1_ps(q.max_piece_rows), half_shade = _mm256_set1_ps(0.5f * q.shade);
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const __m256i last_i = _mm256_set1_epi32(q.last_i), last_j = _mm256_set1_epi32(q.last_j), izero = _mm256_setzero_si256();
+  const __m256i stride = _mm256_set1_epi32(q.stride);
+  const __m256i offsets = _mm256_setr_epi32(q.offset[0], q.offset[1], q.offset[0], q.offset[1], q.offset[0], q.offset[1],
+                                            q.offset[0], q.offset[1]);
+  for (int c = 0; c < q.n; c += 8) {
+    const __m256 X = _mm256_loadu_ps(q.x + c), Y = _mm256_loadu_ps(q.y + c);
+    const __m256 w0 = _mm256_fmadd_ps(a20, X, _mm256_fmadd_ps(a21, Y, a22));
+    const __m256 w1 = _mm256_fmadd_ps(b20, X, _mm256_fmadd_ps(b21, Y, b22));
+    const __m256 seen = _mm256_and_ps(_mm256_cmp_ps(w0, min_w, _CMP_GT_OQ), _mm256_cmp_ps(w1, min_w, _CMP_GT_OQ));
+    const __m256 i0 = reciprocal_avx2(_mm256_max_ps(w0, min_w)), i1 = reciprocal_avx2(_mm256_max_ps(w1, min_w));
+    const __m256 U0 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(a00, X, _mm256_fmadd_ps(a01, Y, a02)), i0), neg_lim, lim);
+    const __m256 V0 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(a10, X, _mm256_fmadd_ps(a11, Y, a12)), i0), neg_lim, lim);
+    const __m256 U1 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(b00, X, _mm256_fmadd_ps(b01, Y, b02)), i1), neg_lim, lim);
+    const __m256 V1 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(b10, X, _mm256_fmadd_ps(b11, Y, b12)), i1), neg_lim, lim);
+    _mm256_storeu_ps(u0 + c, U0);
+    _mm256_storeu_ps(v0 + c, V0);
+    _mm256_storeu_ps(u1 + c, U1);
+    _mm256_storeu_ps(v1 + c, V1);
+    const __m256 one_piece = _mm256_and_ps(_mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(V1, V0)), max_rows, _CMP_LT_OQ), seen);
+    const int general_bits = _mm256_movemask_ps(_mm256_andnot_ps(one_piece, seen));
+    for (int l = 0; l < 8; ++l) general[c + l] = static_cast<std::uint8_t>((general_bits >> l) & 1);
+    const __m256 half = _mm256_max_ps(half_v, _mm256_mul_ps(half_v, _mm256_andnot_ps(sign, _mm256_sub_ps(U1, U0))));
+    const __m256 um = _mm256_mul_ps(half_v, _mm256_add_ps(U0, U1)), vm = _mm256_mul_ps(half_v, _mm256_add_ps(V0, V1));
+    const __m256 a = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_sub_ps(um, half), half_v), zero), cols);
+    const __m256 b = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_add_ps(um, half), half_v), zero), cols);
+    const __m256 yy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(vm, one_v), zero), rows1);
+    const __m256i ia = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(a), izero), last_i);
+    const __m256i ib = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(b), izero), last_i);
+    const __m256i j = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(yy), izero), last_j);
+    const __m256 fa = _mm256_sub_ps(a, _mm256_cvtepi32_ps(ia)), fb = _mm256_sub_ps(b, _mm256_cvtepi32_ps(ib));
+    const __m256 wy = _mm256_sub_ps(yy, _mm256_cvtepi32_ps(j));
+    const __m256i row0 = _mm256_add_epi32(offsets, _mm256_mullo_epi32(j, stride));
+    const __m256i ga = _mm256_add_epi32(row0, ia), gb = _mm256_add_epi32(row0, ib);
+    const __m256i ga1 = _mm256_add_epi32(ga, stride), gb1 = _mm256_add_epi32(gb, stride);
+    // The texture is far larger than the caches and gathers do not wake the hardware
+    // prefetcher: ask for what the next image rows will read (two and three texture rows
+    // further, both channels; a block's 8 pixels span about one cache line a row).
+    const std::int32_t even = _mm256_extract_epi32(ga, 0), odd = _mm256_extract_epi32(ga, 1);
+    _mm_prefetch(reinterpret_cast<const char*>(q.base + even + 2 * q.stride), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(q.base + even + 3 * q.stride), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(q.base + odd + 2 * q.stride), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(q.base + odd + 3 * q.stride), _MM_HINT_T0);
+    const __m256 d0 = _mm256_sub_ps(lerp_gather_avx2(q.base, gb, fb), lerp_gather_avx2(q.base, ga, fa));
+    const __m256 d1 = _mm256_sub_ps(lerp_gather_avx2(q.base, gb1, fb), lerp_gather_avx2(q.base, ga1, fa));
+    const __m256 m = _mm256_mul_ps(_mm256_fmadd_ps(wy, _mm256_sub_ps(d1, d0), d0), _mm256_mul_ps(half_shade, reciprocal_avx2(half)));
+    _mm256_storeu_ps(out + c, _mm256_and_ps(m, one_piece));
+  }
+}
+
+bool cpu_has_avx2_fma() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+}
+#endif
+
 }  // namespace
 
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start, const Eigen::Matrix3d& map_end,
@@ -177,7 +298,7 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   const SensorOutput pattern = mosaic.value_or(SensorOutput::kBgr);
   const bool one_channel = pattern != SensorOutput::kBgr;
   const int rows = rays.height(), cols = rays.width();
-  radiance.create(rows, cols, CV_32FC3);
+  radiance.create(rows, cols, one_channel ? CV_32FC1 : CV_32FC3);
   // For pinhole cameras the pixel -> texture maps are homographies of (u, v, 1).
   const Eigen::Matrix3f H0 = (rays.affine() ? Eigen::Matrix3d(map_start * rays.K_inv()) : map_start).cast<float>();
   const Eigen::Matrix3f H1 = (rays.affine() ? Eigen::Matrix3d(map_end * rays.K_inv()) : map_end).cast<float>();
@@ -188,7 +309,10 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   // (both straight loops the compiler vectorises), then the prefix-sum loads. Pixels whose
   // segment crosses a texture row take the general path (segment_mean).
   const size_t n = static_cast<size_t>(cols);
-  std::vector<float> x(n), y(n), u0(n), v0(n), u1(n), v1(n), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
+  const size_t n8 = (n + 7) / 8 * 8;  // the AVX2 row's padding
+  std::vector<float> x(n8), y(n8), u0(n8), v0(n8), u1(n8), v1(n8), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
+  std::vector<float> row_out(n8);
+  std::vector<std::uint8_t> general(n8);
   std::vector<std::int32_t> ia(n), ib(n), jr(n);
   const float colsf = static_cast<float>(texture.cols()), rowsf = static_cast<float>(texture.rows());
   const int last_i = texture.cols() - 1, last_j = texture.rows();
@@ -203,6 +327,17 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   const float* table = rgba_table.base;
   const std::ptrdiff_t stride = rgba_table.stride;
   const std::ptrdiff_t plane_stride = plane_table[0].stride;
+#if defined(SACCADE_PLANE_AVX2)
+  const bool avx2 = one_channel && cpu_has_avx2_fma();
+  Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
+  OneChannelRow avx2_row{};
+  if (avx2) {
+    const cv::Mat& planes = texture.planes();
+    avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), planes.ptr<float>(0), {0, 0},
+                static_cast<std::int32_t>(plane_stride), colsf, rowsf, limit, shade, kMinW, kMaxPieceRows,
+                static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
+  }
+#endif
   for (int r = 0; r < rows; ++r) {
     if (rays.affine()) {
       for (size_t c = 0; c < n; ++c) x[c] = static_cast<float>(c), y[c] = static_cast<float>(r);
@@ -210,6 +345,22 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
       const auto* xy = rays.xy().ptr<cv::Vec2f>(r);
       for (size_t c = 0; c < n; ++c) x[c] = xy[c][0], y[c] = xy[c][1];
     }
+#if defined(SACCADE_PLANE_AVX2)
+    if (avx2) {
+      for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
+      const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
+      const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
+      avx2_row.offset[0] = channel_of[0] * plane_floats;
+      avx2_row.offset[1] = channel_of[1] * plane_floats;
+      one_channel_row_avx2(avx2_row, row_out.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+      float* out = radiance.ptr<float>(r);
+      for (size_t c = 0; c < n; ++c) {
+        out[c] = general[c] ? plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade
+                            : row_out[c];
+      }
+      continue;
+    }
+#endif
     // Eigen array expressions: vectorised explicitly (packet min/max/select/casts).
     using Row = Eigen::Map<Eigen::ArrayXf>;
     using IntRow = Eigen::Map<Eigen::Array<std::int32_t, Eigen::Dynamic, 1>>;
@@ -266,7 +417,7 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
         } else {
           m = 0.0f;
         }
-        out[3 * c] = out[3 * c + 1] = out[3 * c + 2] = m;
+        out[c] = m;
       }
       continue;
     }

@@ -73,14 +73,17 @@ class PrefilteredPlaneTexture {
   [[nodiscard]] int rows() const { return filtered_.rows; }
   /// RGBA layout: padded row j in 0..rows + 1, 4 (cols + 1) floats.
   [[nodiscard]] const cv::Mat& rgba() const;
-  /// Planar layout: channel k's (rows + 2) x (cols + 1) floats.
-  [[nodiscard]] const cv::Mat& plane(int k) const;
+  /// Planar layout: channel k's (rows + 2) x (cols + 1) floats, rows (rows + 2) k .. of one
+  /// buffer (planes()), so that one gather index reaches any channel.
+  [[nodiscard]] cv::Mat plane(int k) const;
+  /// The three planes one above the other: 3 (rows + 2) x (cols + 1) floats.
+  [[nodiscard]] const cv::Mat& planes() const;
 
  private:
   cv::Mat filtered_;  // CV_32FC3, the texture convolved with the disc
   mutable std::once_flag rgba_once_, planes_once_;
   mutable cv::Mat rgba_;     // CV_32FC4
-  mutable cv::Mat planes_[3];  // CV_32FC1 each
+  mutable cv::Mat planes_;  // CV_32FC1, the three planes one above the other
 };
 
 /// The 3 x 3 map from a camera-frame ray (x, y, 1) to homogeneous texture coordinates
@@ -92,8 +95,10 @@ class PrefilteredPlaneTexture {
 /// Linear-RGB radiance (CV_32FC3, rays' size) = shade x the mean of the prefiltered texture along
 /// each pixel's segment from its texture point under map_start to that under map_end (equal
 /// maps: a still exposure). Pixels whose ray misses the plane at either end get 0. With a Bayer
-/// `mosaic`, only the channel of each pixel's filter is computed (the other two are set to it):
-/// an image only a sensor of that mosaic may expose.
+/// `mosaic`, only the channel of each pixel's filter is computed and `radiance` is CV_32FC1
+/// (a mosaic radiance, which expose() takes for a sensor of that mosaic). On CPUs with AVX2 and
+/// FMA the rows are computed 8 pixels at a time (chosen at run time; the same arithmetic up to
+/// rounding, fused multiply-adds).
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start,
                      const Eigen::Matrix3d& map_end, const PixelRays& rays, float shade, cv::Mat& radiance,
                      std::optional<SensorOutput> mosaic = std::nullopt);

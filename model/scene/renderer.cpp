@@ -224,7 +224,8 @@ const cv::Mat& SceneRenderer::background_layer(const CameraOptics& camera, const
   entry.key = key;
 
   const int rows = camera.intrinsics.height(), cols = camera.intrinsics.width();
-  entry.image.create(rows, cols, CV_32FC3);
+  // Fast mode for a Bayer sensor: one channel a pixel, its filter's (a mosaic radiance).
+  entry.image.create(rows, cols, mosaic_only ? CV_32FC1 : CV_32FC3);
   const Background* bg = scene_->background.get();
   if (!bg) {
     entry.image.setTo(cv::Scalar::all(0));
@@ -397,7 +398,7 @@ SceneRenderer::TargetPlan SceneRenderer::plan_target(const SceneTarget& target, 
 void SceneRenderer::composite_target(const SceneTarget& target, const TargetPlan& plan, const CameraOptics& camera,
                                      const std::vector<double>& times, const std::vector<Eigen::Isometry3d>& poses,
                                      RenderCache& cache, cv::Mat& radiance, const PixelRays* rays,
-                                     const cv::Mat& motion_kernel) const {
+                                     const cv::Mat& motion_kernel, std::optional<SensorOutput> mosaic) const {
   const optics::CameraIntrinsics& K = camera.intrinsics;
   const Eigen::Vector3d a = target.shape.semi_axes();
   const cv::Rect bbox = plan.bbox;
@@ -488,6 +489,20 @@ void SceneRenderer::composite_target(const SceneTarget& target, const TargetPlan
   }
   const cv::Mat& final_layer = defocused ? cache.blurred_ : cache.layer_;
   const cv::Mat& final_alpha = defocused ? cache.blurred_alpha_ : cache.alpha_;
+  if (radiance.channels() == 1) {  // a mosaic radiance: each pixel's filter channel
+    CV_Assert(mosaic && *mosaic != SensorOutput::kBgr);
+    for (int r = 0; r < bbox.height; ++r) {
+      auto* out = radiance.ptr<float>(bbox.y + r) + bbox.x;
+      const auto* layer = final_layer.ptr<cv::Vec3f>(r);
+      const auto* alpha = final_alpha.ptr<float>(r);
+      const int channel_of[2] = {bayer_channel(*mosaic, bbox.y + r, 0), bayer_channel(*mosaic, bbox.y + r, 1)};
+      for (int c = 0; c < bbox.width; ++c) {
+        const float keep = 1.0f - std::clamp(alpha[c], 0.0f, 1.0f);
+        out[c] = out[c] * keep + layer[c][channel_of[(bbox.x + c) & 1]];
+      }
+    }
+    return;
+  }
   for (int r = 0; r < bbox.height; ++r) {
     auto* out = radiance.ptr<cv::Vec3f>(bbox.y + r) + bbox.x;
     const auto* layer = final_layer.ptr<cv::Vec3f>(r);
@@ -570,7 +585,7 @@ SceneRenderer::Composed SceneRenderer::compose(const CameraOptics& camera, const
     if (plans.back().bbox.area() > 0) out.dirty = out.dirty.area() > 0 ? (out.dirty | plans.back().bbox) : plans.back().bbox;
   }
   if (out.dirty.area() == 0) return out;
-  cache.radiance_.create(K.height(), K.width(), CV_32FC3);
+  cache.radiance_.create(K.height(), K.width(), out.background->type());
   (*out.background)(out.dirty).copyTo(cache.radiance_(out.dirty));
   for (size_t j = 0; j < order.size(); ++j) {
     const SceneTarget& target = scene_->targets[order[j].second];
@@ -590,10 +605,11 @@ SceneRenderer::Composed SceneRenderer::compose(const CameraOptics& camera, const
       once.discs = {plan.discs[mid]};
       const double t_mid = t_end - 0.5 * exposure;
       composite_target(target, once, camera, {t_mid}, {X_WC(t_mid)}, cache, cache.radiance_, &*cache.pixel_rays_,
-                       internal::line_kernel(flow));
+                       internal::line_kernel(flow), mosaic);
       continue;
     }
-    composite_target(target, plan, camera, times, poses, cache, cache.radiance_, fast ? &*cache.pixel_rays_ : nullptr);
+    composite_target(target, plan, camera, times, poses, cache, cache.radiance_, fast ? &*cache.pixel_rays_ : nullptr,
+                     cv::Mat(), mosaic);
   }
   return out;
 }

@@ -202,10 +202,12 @@ class SceneRenderer {
                                        const std::vector<double>& times, const std::vector<Eigen::Isometry3d>& poses) const;
   // Ray-casts the target at `times` and composites it, convolved with its defocus disc and,
   // when given, `motion_kernel` (fast mode, large targets: the line of their image motion).
+  // A one-channel `radiance` is a mosaic radiance of the Bayer `mosaic` (fast mode).
   // Sub-pixel rays come from `rays` (fast mode) or the cache's per-pixel unit rays.
   void composite_target(const SceneTarget& target, const TargetPlan& plan, const CameraOptics& camera,
                         const std::vector<double>& times, const std::vector<Eigen::Isometry3d>& poses, RenderCache& cache,
-                        cv::Mat& radiance, const PixelRays* rays = nullptr, const cv::Mat& motion_kernel = cv::Mat()) const;
+                        cv::Mat& radiance, const PixelRays* rays = nullptr, const cv::Mat& motion_kernel = cv::Mat(),
+                        std::optional<SensorOutput> mosaic = std::nullopt) const;
   Composed compose(const CameraOptics& camera, const PoseAtTime& X_WC, double t_end, double exposure,
                    std::optional<SensorOutput> mosaic,
                    RenderCache& cache) const;

@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#if defined(__SSE2__)
+#if defined(__x86_64__)
+#include <immintrin.h>
+#elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 #include <array>
@@ -118,12 +120,84 @@ void photo_electrons_to_dn(const float* value, const float* deviate, int n, floa
   }
 }
 
+#if defined(__x86_64__)
+// AVX2 versions of the two loops above (chosen at run time). Integer and IEEE float operations
+// only, in the same order and without fused multiply-adds (no "fma" target), so the deviates and
+// the DN are the same bits as the portable code's.
+#define SACCADE_SENSOR_AVX2 __attribute__((target("avx2")))
+
+// Low 64 bits of the lane-wise 64 x 64-bit product (AVX2 has 32 x 32 -> 64 only).
+SACCADE_SENSOR_AVX2 inline __m256i mullo64_avx2(__m256i a, __m256i b) {
+  const __m256i lo = _mm256_mul_epu32(a, b);
+  const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(a, 32), b), _mm256_mul_epu32(a, _mm256_srli_epi64(b, 32)));
+  return _mm256_add_epi64(lo, _mm256_slli_epi64(cross, 32));
+}
+
+SACCADE_SENSOR_AVX2 inline __m256i splitmix64_avx2(__m256i x) {
+  x = _mm256_add_epi64(x, _mm256_set1_epi64x(static_cast<long long>(0x9e3779b97f4a7c15ULL)));
+  x = mullo64_avx2(_mm256_xor_si256(x, _mm256_srli_epi64(x, 30)), _mm256_set1_epi64x(static_cast<long long>(0xbf58476d1ce4e5b9ULL)));
+  x = mullo64_avx2(_mm256_xor_si256(x, _mm256_srli_epi64(x, 27)), _mm256_set1_epi64x(static_cast<long long>(0x94d049bb133111ebULL)));
+  return _mm256_xor_si256(x, _mm256_srli_epi64(x, 31));
+}
+
+// Deviates of the groups [group, group + count) (count a multiple of 4) into d: group g's 64
+// bits splitmix64(key ^ g * 0xd1b54a32d192ed03) give its four 16-bit quantile indices, lowest
+// first, which read as sixteen 16-bit lanes are already in value order.
+SACCADE_SENSOR_AVX2 void group_deviates_avx2(std::uint64_t key, std::uint64_t group, std::uint64_t count, const float* quantiles,
+                                              float* d) {
+  constexpr std::uint64_t kStep = 0xd1b54a32d192ed03ULL;
+  __m256i g = mullo64_avx2(_mm256_setr_epi64x(static_cast<long long>(group), static_cast<long long>(group + 1),
+                                              static_cast<long long>(group + 2), static_cast<long long>(group + 3)),
+                           _mm256_set1_epi64x(static_cast<long long>(kStep)));
+  const __m256i step = _mm256_set1_epi64x(static_cast<long long>(4 * kStep));
+  const __m256i k = _mm256_set1_epi64x(static_cast<long long>(key));
+  for (std::uint64_t i = 0; i < count; i += 4, d += 16) {
+    const __m256i bits = splitmix64_avx2(_mm256_xor_si256(k, g));
+    g = _mm256_add_epi64(g, step);
+    const __m256i lo = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(bits));
+    const __m256i hi = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(bits, 1));
+    _mm256_storeu_ps(d, _mm256_i32gather_ps(quantiles, lo, 4));
+    _mm256_storeu_ps(d + 8, _mm256_i32gather_ps(quantiles, hi, 4));
+  }
+}
+
+// photo_electrons_to_dn, 8 values at a time; returns how many it did (a multiple of 8).
+SACCADE_SENSOR_AVX2 int photo_electrons_to_dn_avx2(const float* value, const float* deviate, int n, float white_e, float read2,
+                                                   float v_per_e, bool noisy, bool linear, std::uint8_t* dn, std::int32_t* index) {
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f);
+  const __m256 white = _mm256_set1_ps(white_e), read = _mm256_set1_ps(read2), per_e = _mm256_set1_ps(v_per_e);
+  const __m256 scale = _mm256_set1_ps(linear ? 255.0f : 65535.0f);
+  int j = 0;
+  for (; j + 8 <= n; j += 8) {
+    const __m256 e = _mm256_mul_ps(_mm256_max_ps(_mm256_loadu_ps(value + j), zero), white);
+    const __m256 ne =
+        noisy ? _mm256_add_ps(e, _mm256_mul_ps(_mm256_sqrt_ps(_mm256_add_ps(e, read)), _mm256_loadu_ps(deviate + j))) : e;
+    const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(ne, per_e), zero), one);
+    const __m256i q = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(scale, v), half));
+    if (linear) {
+      const __m128i q16 = _mm_packs_epi32(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(dn + j), _mm_packus_epi16(q16, q16));
+    } else {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(index + j), q);
+    }
+  }
+  return j;
+}
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
 }  // namespace
 
 void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect roi, double exposure, std::uint64_t seed,
                    cv::Mat& out) {
-  CV_Assert(radiance.type() == CV_32FC3 && radiance.rows == s.height && radiance.cols == s.width);
   const bool bayer = s.output != SensorOutput::kBgr;
+  const bool mosaic_radiance = radiance.type() == CV_32FC1;  // each pixel's filter channel only
+  CV_Assert((radiance.type() == CV_32FC3 || (bayer && mosaic_radiance)) && radiance.rows == s.height &&
+            radiance.cols == s.width);
   CV_Assert(out.rows == s.height && out.cols == s.width && out.type() == (bayer ? CV_8UC1 : CV_8UC3));
   roi &= cv::Rect(0, 0, s.width, s.height);
   const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * exposure / s.reference_exposure);
@@ -156,7 +230,10 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
   for (int r = roi.y; r < roi.y + roi.height; ++r) {
     const auto* rad = radiance.ptr<cv::Vec3f>(r);
     auto* o = out.ptr<std::uint8_t>(r) + channels * roi.x;
-    if (bayer) {
+    if (mosaic_radiance) {
+      const float* mosaic = radiance.ptr<float>(r) + roi.x;
+      std::copy(mosaic, mosaic + roi.width, value.begin());
+    } else if (bayer) {
       const int channel_of[2] = {bayer_channel(s.output, r, 0), bayer_channel(s.output, r, 1)};
       for (int c = 0; c < roi.width; ++c) value[static_cast<size_t>(c)] = rad[roi.x + c][channel_of[(roi.x + c) & 1]];
     } else {
@@ -184,7 +261,16 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
       } else {
         if (first & 3) partial_group(first >> 2);
         float* d = deviate.data() + (4 * whole_begin - first);
-        for (std::uint64_t group = whole_begin; group < whole_end; ++group, d += 4) {
+        std::uint64_t group = whole_begin;
+#if defined(__x86_64__)
+        if (cpu_has_avx2()) {
+          const std::uint64_t count = (whole_end - whole_begin) / 4 * 4;
+          group_deviates_avx2(key, group, count, quantiles.data(), d);
+          group += count;
+          d += 4 * count;
+        }
+#endif
+        for (; group < whole_end; ++group, d += 4) {
           const std::uint64_t bits = group_bits(group);
           d[0] = quantiles[bits & 0xffff];
           d[1] = quantiles[(bits >> 16) & 0xffff];
@@ -194,7 +280,15 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
         if (last & 3) partial_group(whole_end);
       }
     }
-    photo_electrons_to_dn(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear, dn.data(), index.data());
+    int done = 0;
+#if defined(__x86_64__)
+    if (cpu_has_avx2()) {
+      done = photo_electrons_to_dn_avx2(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear, dn.data(),
+                                        index.data());
+    }
+#endif
+    photo_electrons_to_dn(value.data() + done, deviate.data() + done, n - done, white_e, read2, v_per_e, noisy, linear,
+                          dn.data() + done, index.data() + done);
     if (linear) {
       std::copy(dn.begin(), dn.begin() + n, o);
     } else {

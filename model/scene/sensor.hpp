@@ -35,7 +35,9 @@ struct SensorSettings {
   bool noise = true;
 };
 
-/// Converts linear-RGB radiance (CV_32FC3, RGB order) into the recorded 8-bit image.
+/// Converts linear-RGB radiance (CV_32FC3, RGB order) into the recorded 8-bit image. For a Bayer
+/// sensor the radiance may instead be a mosaic radiance (CV_32FC1: each pixel's filter channel,
+/// as the fast renderer draws it), with the same result as the RGB image it was taken from.
 /// `out` becomes CV_8UC1 (Bayer) or CV_8UC3 (BGR). Deterministic for a given seed.
 ///
 /// Noise: the standard normal deviate of value i (i = pixel index, times 3 plus the channel

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -113,6 +114,33 @@ TEST(PlaneLineIntegral, PixelRaysOfADistortedCameraAreItsUndistortedPoints) {
   ASSERT_TRUE(uv);
   EXPECT_NEAR(uv->x(), 7.0, 1e-4);
   EXPECT_NEAR(uv->y(), 22.0, 1e-4);
+}
+
+
+TEST(PlaneLineIntegral, MosaicImageIsEachPixelsChannelOfTheColourImage) {
+  // The Bayer path (AVX2 where the CPU has it) against the colour path, on a panning
+  // perspective map over a random texture with segments within and across texture rows.
+  cv::Mat texture(120, 160, CV_32FC3);
+  cv::randu(texture, 0.0, 1.0);
+  const PrefilteredPlaneTexture prefix(texture, 2.5);
+  const PixelRays rays(optics::CameraIntrinsics(60, 60, 20.5, 15.5, 43, 31));  // odd width: a padded row
+  Eigen::Matrix3d A;
+  A << 50, 0, 80, 0, 50, 60, 0, 0, 1;  // ray (x, y, 1) -> texture point (50 x + 80, 50 y + 60)
+  const Eigen::Matrix3d start = A * Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d end = A * Eigen::AngleAxisd(-0.08, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()).toRotationMatrix();
+  cv::Mat colour, mosaic;
+  integrate_plane(prefix, start, end, rays, 0.8f, colour);
+  integrate_plane(prefix, start, end, rays, 0.8f, mosaic, SensorOutput::kBayerGbrg);
+  ASSERT_EQ(mosaic.type(), CV_32FC1);
+  double worst = 0.0;
+  for (int v = 0; v < 31; ++v) {
+    for (int u = 0; u < 43; ++u) {
+      const float expected = colour.at<cv::Vec3f>(v, u)[bayer_channel(SensorOutput::kBayerGbrg, v, u)];
+      worst = std::max(worst, static_cast<double>(std::abs(mosaic.at<float>(v, u) - expected)));
+    }
+  }
+  EXPECT_LT(worst, 1e-4);  // float rounding of the homography and prefix sums
+  EXPECT_GT(cv::norm(colour, cv::NORM_INF), 0.1);
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 // the Bayer channel layout, BGR order, and the shot + read noise level.
 #include "model/scene/sensor.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <gmock/gmock.h>
@@ -101,6 +103,74 @@ TEST(Sensor, ExposingARegionEqualsExposingTheWholeImage) {
     expose_region(s, a, roi, 0.002, 99, parts);
     EXPECT_EQ(cv::norm(whole(roi), parts(roi), cv::NORM_INF), 0.0);
   }
+}
+
+
+// The noise as sensor.hpp documents it, written out here value by value in scalar code: the
+// deviate of value i is Phi^-1((j + 1/2) / 65536), j the 16-bit field i % 4 of
+// splitmix64(splitmix64(seed) ^ (i / 4) * 0xd1b54a32d192ed03). The quantile is found by bisection
+// (the sensor uses Newton's method), so this checks the vectorised hashing, table lookups and
+// arithmetic of whichever path this CPU runs.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+float normal_quantile(int j) {
+  const double p = (j + 0.5) / 65536.0;
+  double lo = -6.0, hi = 6.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  return static_cast<float>(0.5 * (lo + hi));
+}
+
+TEST(Sensor, NoisyDnEqualsTheDocumentedFormulaValueByValue) {
+  SensorSettings s;
+  s.width = 37;  // odd: groups of four straddle rows
+  s.height = 9;
+  s.output = SensorOutput::kBayerGrbg;
+  cv::Mat radiance(s.height, s.width, CV_32FC3);
+  cv::randu(radiance, -0.1, 1.3);
+  const std::uint64_t seed = 12345;
+  cv::Mat out;
+  expose(s, radiance, 0.0015, seed, out);
+  const std::uint64_t key = mix(seed);
+  const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
+  const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
+  const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
+  for (int r = 0; r < s.height; ++r) {
+    for (int c = 0; c < s.width; ++c) {
+      const std::uint64_t i = static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c);
+      const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
+      const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
+      const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[bayer_channel(s.output, r, c)]) * white_e;
+      const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+      ASSERT_EQ(out.at<std::uint8_t>(r, c), static_cast<std::uint8_t>(255.0f * v + 0.5f)) << r << "," << c;
+    }
+  }
+}
+
+TEST(Sensor, MosaicRadianceExposesLikeTheRgbImageItWasTakenFrom) {
+  // The fast renderer hands a Bayer sensor one channel a pixel (its filter's).
+  SensorSettings s;
+  s.width = 40;
+  s.height = 30;
+  s.output = SensorOutput::kBayerBggr;
+  cv::Mat rgb(s.height, s.width, CV_32FC3), mosaic(s.height, s.width, CV_32FC1);
+  cv::randu(rgb, 0.0, 1.0);
+  for (int r = 0; r < s.height; ++r) {
+    for (int c = 0; c < s.width; ++c) mosaic.at<float>(r, c) = rgb.at<cv::Vec3f>(r, c)[bayer_channel(s.output, r, c)];
+  }
+  cv::Mat a, b;
+  expose(s, rgb, 0.002, 7, a);
+  expose(s, mosaic, 0.002, 7, b);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  s.output = SensorOutput::kBgr;  // a colour sensor needs all three channels
+  EXPECT_ANY_THROW(expose(s, mosaic, 0.002, 7, b));
 }
 
 }  // namespace
