@@ -32,8 +32,8 @@ camera:
   subsample_pixels: 1.0
 render:
   quality: reference             # reference | fast (docs/renderer.md, "Fast mode"). Zhao stays on reference: its
-                                 # fast mode is not yet faster for 512x512 Bayer, nor within the fidelity bounds
-                                 # (M0 2 %, centroid 0.1 px); camera.max_subsamples and camera.subsample_pixels
+                                 # fast mode (about 2x faster on 512x512 Bayer) misses the whole-frame fidelity
+                                 # bounds (M0 2 %, centroid 0.1 px); camera.max_subsamples and camera.subsample_pixels
                                  # apply to reference mode
 vision:
   min_mass: 1

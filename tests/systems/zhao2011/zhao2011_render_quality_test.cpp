@@ -43,9 +43,15 @@ TEST(Zhao2011RenderQuality, ShippedConfigsRenderReference) {
   EXPECT_EQ(parse_zhao2011_config(doc2.root()).render.quality, RenderQuality::kReference);
 }
 
-// DISABLED: the open gap of issue 12 item 1 for Zhao. Measured on the merged tree: mean abs diff
-// within 2 DN on all 200 frames, but M0 outside 2 % on 19 frames and the centroid outside 0.1 px
-// on 50 (the flower's edges; not yet diagnosed). Run with --gtest_also_run_disabled_tests.
+// DISABLED: the open gap of issue 12 item 1 for Zhao. Mean abs diff within 2 DN on all 200 frames,
+// but M0 and the centroid fail on most frames where the flower is small (69 failed expectations,
+// centroid differences 1.5-19 px). Diagnosed (docs/renderer.md, "Fast mode"): the flower's pixels
+// agree; the frames differ in isolated *background* pixels far from it (e.g. camera 1,
+// t = 0.01 s, pixels (29..43, 243) and (343, 277), 80-235 px from the flower) where two patch
+// colours blend into a hue inside eq. (8)'s band and a radiance difference of 0.4 % (1 DN)
+// decides them; one such pixel moves a 100-px object's centroid by about 2 px. The reference's
+// own sampling (OpenCV's warp quantises positions to 1/32 px) varies at that level, so the
+// bound is on the renderers' rounding, not on the flower. Run with --gtest_also_run_disabled_tests.
 TEST(Zhao2011RenderQuality, DISABLED_FastFramesMatchReferenceOnClosedLoopPoses) {
   const Zhao2011Config c = shipped("back_and_forth.yaml", 0.5, RenderQuality::kFast);
   const Zhao2011Run run = run_zhao2011(c, true, false, "test");
