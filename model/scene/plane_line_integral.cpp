@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #if defined(__x86_64__)
@@ -179,14 +180,13 @@ Table<E> table_of(const cv::Mat& m, const PrefilteredPlaneTexture& t) {
   return {m.ptr<float>(0), m.ptr<float>(1) - m.ptr<float>(0), t.cols(), t.rows()};
 }
 
-
-// The one-channel (Bayer) row, 8 pixels at a time with AVX2 and FMA: the same segment ends,
+// The row, 8 pixels at a time with AVX2 and FMA: the same segment ends,
 // one-piece test, indices and weights as the portable loop in integrate_plane, and the eight
 // prefix-sum loads as gathers from the three planes (one buffer; lane l reads the plane of
 // column c + l's filter). Writes m for one-piece pixels and 0 for the others, the segment ends
 // of every pixel, and general[c] = 1 where a seen pixel's segment crosses texture rows (the
 // caller takes those along segment_mean). n is a multiple of 8 (the buffers are padded).
-struct OneChannelRow {
+struct PlaneRow {
   const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
   const float* h1;
   const float* x;  // ray (x, y, 1) of each pixel
@@ -208,6 +208,11 @@ SACCADE_AVX2 inline __m256 reciprocal_avx2(__m256 x) {
   const __m256 r = _mm256_rcp_ps(x);
   return _mm256_mul_ps(r, _mm256_fnmadd_ps(x, r, _mm256_set1_ps(2.0f)));
 }
+// e + f (e' - e) of two adjacent RGBA entries e, e' loaded as one 8-float vector.
+SACCADE_AVX2 inline __m128 lerp_pair_avx2(__m256 pair, __m128 f) {
+  const __m128 lo = _mm256_castps256_ps128(pair), hi = _mm256_extractf128_ps(pair, 1);
+  return _mm_fmadd_ps(f, _mm_sub_ps(hi, lo), lo);
+}
 SACCADE_AVX2 inline __m256 clamp_avx2(__m256 v, __m256 lo, __m256 hi) { return _mm256_min_ps(_mm256_max_ps(v, lo), hi); }
 // P[idx] + f (P[idx + 1] - P[idx]) per lane: each adjacent pair (P[idx], P[idx + 1]) is one 64-bit
 // gather element (half the gathers of loading them one by one), deinterleaved afterwards.
@@ -223,8 +228,11 @@ SACCADE_AVX2 inline __m256 lerp_gather_avx2(const float* base, __m256i idx, __m2
   return _mm256_fmadd_ps(f, _mm256_sub_ps(hi, lo), lo);
 }
 
-SACCADE_AVX2 void one_channel_row_avx2(const OneChannelRow& q, float* out, float* u0, float* v0,
-                                                                float* u1, float* v1, std::uint8_t* general) {
+// kRgba: the same for the RGBA table (offsets unused, stride in floats, 4 floats an entry); out
+// then holds 4 floats a pixel, the two entries a lerp needs are one 32-byte load per pixel.
+template <bool kRgba>
+SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1,
+                                 std::uint8_t* general) {
   const __m256 a00 = _mm256_set1_ps(q.h0[0]), a01 = _mm256_set1_ps(q.h0[1]), a02 = _mm256_set1_ps(q.h0[2]);
   const __m256 a10 = _mm256_set1_ps(q.h0[3]), a11 = _mm256_set1_ps(q.h0[4]), a12 = _mm256_set1_ps(q.h0[5]);
   const __m256 a20 = _mm256_set1_ps(q.h0[6]), a21 = _mm256_set1_ps(q.h0[7]), a22 = _mm256_set1_ps(q.h0[8]);
@@ -267,6 +275,39 @@ SACCADE_AVX2 void one_channel_row_avx2(const OneChannelRow& q, float* out, float
     const __m256i j = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(yy), izero), last_j);
     const __m256 fa = _mm256_sub_ps(a, _mm256_cvtepi32_ps(ia)), fb = _mm256_sub_ps(b, _mm256_cvtepi32_ps(ib));
     const __m256 wy = _mm256_sub_ps(yy, _mm256_cvtepi32_ps(j));
+    const __m256 scale = _mm256_mul_ps(half_shade, reciprocal_avx2(half));
+    if constexpr (kRgba) {
+      const __m256i row0 = _mm256_mullo_epi32(j, stride);
+      alignas(32) std::int32_t ga[8], gb[8];
+      alignas(32) float fa_l[8], fb_l[8], wy_l[8], scale_l[8], one_l[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(ga), _mm256_add_epi32(row0, _mm256_slli_epi32(ia, 2)));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(gb), _mm256_add_epi32(row0, _mm256_slli_epi32(ib, 2)));
+      _mm256_store_ps(fa_l, fa);
+      _mm256_store_ps(fb_l, fb);
+      _mm256_store_ps(wy_l, wy);
+      _mm256_store_ps(scale_l, scale);
+      _mm256_store_ps(one_l, one_piece);
+      _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[0] + 2 * q.stride), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[7] + 2 * q.stride), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[0] + 3 * q.stride), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[7] + 3 * q.stride), _MM_HINT_T0);
+      for (int l = 0; l < 8; ++l) {
+        float* o = out + 4 * (c + l);
+        if (one_l[l] == 0.0f) {
+          _mm_storeu_ps(o, _mm_setzero_ps());
+          continue;
+        }
+        const float* r0 = q.base + ga[l];
+        const float* s0 = q.base + gb[l];
+        const __m128 fa1 = _mm_set1_ps(fa_l[l]), fb1 = _mm_set1_ps(fb_l[l]);
+        const __m256 pa0 = _mm256_loadu_ps(r0), pb0 = _mm256_loadu_ps(s0);
+        const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride), pb1 = _mm256_loadu_ps(s0 + q.stride);
+        const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
+        const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
+        _mm_storeu_ps(o, _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l])));
+      }
+      continue;
+    }
     const __m256i row0 = _mm256_add_epi32(offsets, _mm256_mullo_epi32(j, stride));
     const __m256i ga = _mm256_add_epi32(row0, ia), gb = _mm256_add_epi32(row0, ib);
     const __m256i ga1 = _mm256_add_epi32(ga, stride), gb1 = _mm256_add_epi32(gb, stride);
@@ -280,18 +321,29 @@ SACCADE_AVX2 void one_channel_row_avx2(const OneChannelRow& q, float* out, float
     _mm_prefetch(reinterpret_cast<const char*>(q.base + odd + 3 * q.stride), _MM_HINT_T0);
     const __m256 d0 = _mm256_sub_ps(lerp_gather_avx2(q.base, gb, fb), lerp_gather_avx2(q.base, ga, fa));
     const __m256 d1 = _mm256_sub_ps(lerp_gather_avx2(q.base, gb1, fb), lerp_gather_avx2(q.base, ga1, fa));
-    const __m256 m = _mm256_mul_ps(_mm256_fmadd_ps(wy, _mm256_sub_ps(d1, d0), d0), _mm256_mul_ps(half_shade, reciprocal_avx2(half)));
+    const __m256 m = _mm256_mul_ps(_mm256_fmadd_ps(wy, _mm256_sub_ps(d1, d0), d0), scale);
     _mm256_storeu_ps(out + c, _mm256_and_ps(m, one_piece));
   }
 }
 
-bool cpu_has_avx2_fma() {
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return has;
-}
 #endif
 
+std::atomic<bool> plane_simd{true};
+
+[[maybe_unused]] bool cpu_has_avx2_fma() {
+#if defined(SACCADE_PLANE_AVX2)
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has && plane_simd.load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
+
 }  // namespace
+
+namespace internal {
+void set_plane_simd(bool enabled) { plane_simd.store(enabled, std::memory_order_relaxed); }
+}  // namespace internal
 
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start, const Eigen::Matrix3d& map_end,
                      const PixelRays& rays, float shade, cv::Mat& radiance, std::optional<SensorOutput> mosaic) {
@@ -328,15 +380,16 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   const std::ptrdiff_t stride = rgba_table.stride;
   const std::ptrdiff_t plane_stride = plane_table[0].stride;
 #if defined(SACCADE_PLANE_AVX2)
-  const bool avx2 = one_channel && cpu_has_avx2_fma();
+  const bool avx2 = cpu_has_avx2_fma();
   Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
-  OneChannelRow avx2_row{};
+  PlaneRow avx2_row{};
   if (avx2) {
-    const cv::Mat& planes = texture.planes();
-    avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), planes.ptr<float>(0), {0, 0},
-                static_cast<std::int32_t>(plane_stride), colsf, rowsf, limit, shade, kMinW, kMaxPieceRows,
-                static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
+    const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
+    avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), base, {0, 0},
+                static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
+                kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
   }
+  std::vector<float> row_rgba(avx2 && !one_channel ? 4 * n8 : 0);
 #endif
   for (int r = 0; r < rows; ++r) {
     if (rays.affine()) {
@@ -346,13 +399,27 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
       for (size_t c = 0; c < n; ++c) x[c] = xy[c][0], y[c] = xy[c][1];
     }
 #if defined(SACCADE_PLANE_AVX2)
+    if (avx2 && !one_channel) {
+      for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
+      plane_row_avx2<true>(avx2_row, row_rgba.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+      float* out = radiance.ptr<float>(r);
+      for (size_t c = 0; c < n; ++c) {
+        if (general[c]) {
+          const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];
+        } else {
+          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = row_rgba[4 * c + k];
+        }
+      }
+      continue;
+    }
     if (avx2) {
       for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
       const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
       const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
       avx2_row.offset[0] = channel_of[0] * plane_floats;
       avx2_row.offset[1] = channel_of[1] * plane_floats;
-      one_channel_row_avx2(avx2_row, row_out.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+      plane_row_avx2<false>(avx2_row, row_out.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
       float* out = radiance.ptr<float>(r);
       for (size_t c = 0; c < n; ++c) {
         out[c] = general[c] ? plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade

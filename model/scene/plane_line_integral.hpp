@@ -103,4 +103,10 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
                      const Eigen::Matrix3d& map_end, const PixelRays& rays, float shade, cv::Mat& radiance,
                      std::optional<SensorOutput> mosaic = std::nullopt);
 
+namespace internal {
+/// Tests only: false makes integrate_plane take its portable loops on any CPU (default true), so
+/// that both paths are checked against each other on a machine with AVX2.
+void set_plane_simd(bool enabled);
+}  // namespace internal
+
 }  // namespace saccade::model::scene

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace saccade::model::scene {
@@ -141,6 +142,29 @@ TEST(PlaneLineIntegral, MosaicImageIsEachPixelsChannelOfTheColourImage) {
   }
   EXPECT_LT(worst, 1e-4);  // float rounding of the homography and prefix sums
   EXPECT_GT(cv::norm(colour, cv::NORM_INF), 0.1);
+}
+
+
+TEST(PlaneLineIntegral, VectorAndPortablePathsAgree) {
+  // The AVX2 rows (where the CPU has them) against the portable loops, colour and mosaic, on a
+  // pan with a tilt so that some segments cross texture rows.
+  cv::Mat texture(150, 170, CV_32FC3);
+  cv::randu(texture, 0.0, 1.0);
+  const PrefilteredPlaneTexture prefix(texture, 1.7);
+  const PixelRays rays(optics::CameraIntrinsics(70, 70, 25.5, 20.5, 51, 41));
+  Eigen::Matrix3d A;
+  A << 60, 0, 85, 0, 60, 75, 0, 0, 1;
+  const Eigen::Matrix3d start = A * Eigen::AngleAxisd(-0.04, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d end = A * Eigen::AngleAxisd(0.07, Eigen::Vector3d(0.8, 1.0, 0.0).normalized()).toRotationMatrix();
+  for (const auto mosaic : {std::optional<SensorOutput>(), std::optional<SensorOutput>(SensorOutput::kBayerRggb)}) {
+    cv::Mat vector, portable;
+    integrate_plane(prefix, start, end, rays, 0.9f, vector, mosaic);
+    internal::set_plane_simd(false);
+    integrate_plane(prefix, start, end, rays, 0.9f, portable, mosaic);
+    internal::set_plane_simd(true);
+    EXPECT_LT(cv::norm(vector, portable, cv::NORM_INF), 1e-4);
+    EXPECT_GT(cv::norm(portable, cv::NORM_INF), 0.1);
+  }
 }
 
 }  // namespace
