@@ -5,3 +5,5 @@ foreach(source IN LISTS bench_sources)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE saccade::systems benchmark::benchmark saccade_warnings)
 endforeach()
+# kmeans_tracker_bench checks its centres against a fixture in the source tree.
+target_compile_definitions(kmeans_tracker_bench PRIVATE SACCADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

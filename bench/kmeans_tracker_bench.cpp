@@ -7,9 +7,13 @@
 // line `summary: shipped_ratio_30=.. shipped_ratio_60=.. contour_ratio_30=.. contour_ratio_60=..`.
 // OpenCV runs single-threaded (cv::setNumThreads(1)) so both use one core. The K-means tracker
 // runs twice: with the paper's contour-only sampling and with the interior non-target centres the
-// Oike configs use (KMeansTrackerParams::interior_sectors = 16).
+// Oike configs use (KMeansTrackerParams::interior_sectors = 16). Before timing, the tracker's
+// centres over the sequence are checked against the fixture recorded from the code before the
+// issue 12 speed-up (tests/estimation/kmeans/data/kmeans_bench_centres.txt, within 1e-6 px); the
+// program exits 2 if they differ. The sequence itself lives in bench/kmeans_bench_sequence.hpp.
 //
 //   ./build/bench/kmeans_tracker_bench
+//   ./build/bench/kmeans_tracker_bench --write_centres=FILE   (re-record the fixture, then exit)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -17,6 +21,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <limits>
 #include <new>
 #include <map>
 #include <numbers>
@@ -28,6 +34,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "bench/kmeans_bench_sequence.hpp"
 #include "estimation/kmeans/kmeans_tracker.hpp"
 
 // Heap allocations, counted so the benchmark can report that the tracker's per-frame step makes
@@ -38,88 +45,16 @@ namespace {
 
 namespace km = saccade::estimation::kmeans;
 
-constexpr int kWidth = 640;
-constexpr int kHeight = 480;
-constexpr int kFrames = 32;  // distinct frames; the loop plays 0..31..1
-
-struct Sequence {
-  std::vector<cv::Mat> frames;
-  std::vector<cv::Point2d> truth;
-  int radius = 0;
-};
-
-// Textured background: 8 x 8 blocks of random earthy colours over a smooth gradient.
-cv::Mat make_background() {
-  std::mt19937 rng(2007);
-  std::uniform_int_distribution<int> jitter(-35, 35);
-  cv::Mat bg(kHeight, kWidth, CV_8UC3);
-  for (int by = 0; by < kHeight; by += 8) {
-    for (int bx = 0; bx < kWidth; bx += 8) {
-      const int base = 60 + (bx + by) * 100 / (kWidth + kHeight);
-      const cv::Scalar c(std::clamp(base - 10 + jitter(rng), 0, 255),
-                         std::clamp(base + 25 + jitter(rng), 0, 255),
-                         std::clamp(base + 5 + jitter(rng), 0, 255));
-      bg(cv::Rect(bx, by, 8, 8)).setTo(c);
-    }
-  }
-  return bg;
-}
-
-const Sequence& sequence(int radius) {
-  static std::map<int, Sequence> cache;
-  auto it = cache.find(radius);
-  if (it != cache.end()) {
-    return it->second;
-  }
-  Sequence s;
-  s.radius = radius;
-  const cv::Mat bg = make_background();
-  const cv::Vec3b red(30, 30, 220), blue(200, 60, 40), yellow(30, 210, 230);
-  for (int k = 0; k < kFrames; ++k) {
-    // 6 px per frame to the right, a vertical swing of +-40 px.
-    const cv::Point2d c(180.0 + 6.0 * k, 240.0 + 40.0 * std::sin(2.0 * std::numbers::pi * k / kFrames));
-    cv::Mat f = bg.clone();
-    for (int y = 0; y < kHeight; ++y) {
-      for (int x = 0; x < kWidth; ++x) {
-        const double dx = x - c.x;
-        const double dy = y - c.y;
-        if (dx * dx + dy * dy <= radius * radius) {
-          f.at<cv::Vec3b>(y, x) = dy < -radius / 3.0 ? red : (dy <= radius / 3.0 ? blue : yellow);
-        }
-      }
-    }
-    s.frames.push_back(f);
-    s.truth.push_back(c);
-  }
-  return cache.emplace(radius, std::move(s)).first->second;
-}
-
-// Ping-pong index over the 32 frames: 0, 1, ..., 31, 30, ..., 1, 0, 1, ...
-int frame_index(long i) {
-  const long period = 2 * (kFrames - 1);
-  const long p = i % period;
-  return static_cast<int>(p < kFrames ? p : period - p);
-}
-
-cv::Rect initial_box(const Sequence& s) {
-  const cv::Point2d c = s.truth[0];
-  const int r = s.radius;
-  return {static_cast<int>(std::lround(c.x)) - r - 1, static_cast<int>(std::lround(c.y)) - r - 1,
-          2 * r + 3, 2 * r + 3};
-}
-
-// The tracker as configs/oike2007/{pendulum,head}.yaml run it: the paper's 16 contour samples
-// plus up to 16 interior non-target centres (interior_sectors = 16).
-km::KMeansTrackerParams config_params() {
-  km::KMeansTrackerParams p;
-  p.interior_sectors = 16;
-  return p;
-}
+using saccade::bench::kmeans_sequence::frame_index;
+using saccade::bench::kmeans_sequence::initial_box;
+using saccade::bench::kmeans_sequence::Sequence;
+using saccade::bench::kmeans_sequence::sequence;
+namespace seq = saccade::bench::kmeans_sequence;
 
 void run_tracker(benchmark::State& state, const km::KMeansTrackerParams& params) {
   const Sequence& s = sequence(static_cast<int>(state.range(0)));
   const km::KMeansTracker tracker(params);
-  km::KMeansTrackerState ts = tracker.initialise_from_box(s.frames[0], initial_box(s), 3);
+  km::KMeansTrackerState ts = tracker.initialise_from_box(s.frames[0], initial_box(s), seq::kTargetCentres);
   long i = 0;
   double err_sum = 0.0;
   long lost = 0;
@@ -147,9 +82,9 @@ void run_tracker(benchmark::State& state, const km::KMeansTrackerParams& params)
 }
 
 // The paper's contour-only sampling (KMeansTrackerParams defaults: 16 contour samples).
-void BM_KMeansTracker(benchmark::State& state) { run_tracker(state, km::KMeansTrackerParams{}); }
+void BM_KMeansTracker(benchmark::State& state) { run_tracker(state, seq::contour_params()); }
 // With the interior non-target centres of the Oike configs.
-void BM_KMeansTrackerInterior(benchmark::State& state) { run_tracker(state, config_params()); }
+void BM_KMeansTrackerInterior(benchmark::State& state) { run_tracker(state, seq::shipped_params()); }
 
 void BM_CamShift(benchmark::State& state) {
   const Sequence& s = sequence(static_cast<int>(state.range(0)));
@@ -254,17 +189,75 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #pragma GCC diagnostic pop
 
+namespace {
+
+// The centres of the tracker's run over the bench sequence against the recorded fixture (the
+// centres of the code before the issue 12 speed-up): 1 if every case stays within 1e-6 px.
+int check_centres(const std::string& path) {
+  std::map<std::string, std::vector<seq::StepRecord>> recorded;
+  try {
+    recorded = seq::read_fixture(path);
+  } catch (const std::exception& e) {
+    std::printf("%s\n", e.what());
+    return 0;
+  }
+  bool same = true;
+  for (const seq::RecordedCase& c : seq::recorded_cases()) {
+    const std::string key = c.variant + "/" + std::to_string(c.radius);
+    const auto it = recorded.find(key);
+    const double worst = it == recorded.end()
+                             ? std::numeric_limits<double>::infinity()
+                             : seq::worst_centre_difference(seq::recorded_run(seq::params_of(c.variant), c.radius),
+                                                            it->second);
+    std::printf("centres %s px against %s: largest difference %.3g px\n", key.c_str(), path.c_str(), worst);
+    same = same && worst <= 1e-6;
+  }
+  return same ? 1 : 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // Own flags, taken off argv before Google Benchmark parses it:
+  //   --write_centres=FILE  write the recorded-centres fixture from this build and exit;
+  //   --centres=FILE        the fixture to check against (default: the repository's).
+  std::string centres_path = std::string(SACCADE_SOURCE_DIR) + "/tests/estimation/kmeans/data/kmeans_bench_centres.txt";
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--write_centres=", 0) == 0) {
+      const std::string path = arg.substr(16);
+      std::ofstream out(path);
+      out << seq::fixture_text();
+      if (!out.flush()) {
+        std::printf("%s: cannot be written\n", path.c_str());
+        return 2;
+      }
+      std::printf("wrote %s\n", path.c_str());
+      return 0;
+    }
+    if (arg.rfind("--centres=", 0) == 0) {
+      centres_path = arg.substr(10);
+      continue;
+    }
+    argv[kept++] = argv[i];
+  }
+  argc = kept;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
     return 1;
   }
   // One core for both: OpenCV would otherwise spread cvtColor / calcBackProject over threads.
   cv::setNumThreads(1);
+  const int same_centres = check_centres(centres_path);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   reporter.print_ratios();
   reporter.print_summary();
   benchmark::Shutdown();
+  if (same_centres == 0) {
+    std::printf("the tracker's centres DIFFER from the recorded ones\n");
+    return 2;
+  }
   return 0;
 }
