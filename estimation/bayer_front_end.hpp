@@ -9,6 +9,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "estimation/bayer_pixel_screen.hpp"
 #include "estimation/hue_decision_table.hpp"
 #include "estimation/hue_segmentation.hpp"
 #include "estimation/image_moments.hpp"
@@ -23,8 +24,8 @@ enum class BayerPattern { kRGGB, kBGGR, kGRBG, kGBRG };
 
 /// Whether the front end skips cells by the screen (see BayerHueFrontEnd).
 enum class ScreenMode {
-  kScreened,    ///< demosaic and test only around cells whose raw colour passes the screen
-  kExhaustive,  ///< demosaic and test every pixel (eq. (8) everywhere; ~30x slower)
+  kScreened,    ///< eq. (8) only on pixels that pass its necessary condition (same B)
+  kExhaustive,  ///< demosaic and test every pixel one by one (the exact path, the yardstick)
 };
 
 /// Outcome of one frame on the real-time path (no exceptions there).
@@ -44,40 +45,18 @@ enum class FrontEndStatus {
 /// colour, so B(X, Y) is defined on the full W x H grid and the moments are the plain sums of
 /// eq. (9)-(12) (pixel coordinate = pixel centre, X = 0 .. W-1).
 ///
-/// The demosaic and the HSV test run only where a selected pixel is plausible: the frame is
-/// first screened in 2 x 2 cells (u, v) = pixels {2u, 2u+1} x {2v, 2v+1}. eq. (8) restricted
-/// to one hexcone sector (fixed max/mid/min channel) is a set of linear inequalities in
-/// (R, G, B) (V, S and the two hue bounds); the screen evaluates them, relaxed by
-/// kScreenMarginDn, on the cell's raw colour (its R and B samples, the mean of its two G
-/// samples), in 16-bit integer arithmetic over a whole cell row at once. A cell is examined
-/// pixel by pixel if it or one of its 8 neighbours passes the screen. A selected pixel is
-/// therefore missed only if no raw colour of the 3 x 3 cells around it comes within the margin
-/// of eq. (8). In practice these are demosaic fringes: isolated pixels at a hard edge between two
-/// non-selected colours (e.g. yellow against blue giving orange) that happen to pass eq. (8).
-/// Such pixels are not part of the object; ScreenMode::kExhaustive includes them anyway. The
-/// tests check that both modes give the same B on frames whose edges are optically blurred, and
-/// that kExhaustive matches OpenCV's chain pixel by pixel even on hard edges.
+/// kScreened (the real-time path) demosaics each row exactly in 8-bit SIMD lanes (AVX2 where
+/// the CPU has it, else SSE2) and discards, with a few byte compares per pixel, every pixel
+/// that fails a necessary condition of eq. (8) (internal::ScreenGroup documents it and why it is
+/// necessary); the survivors are decided by eq. (8) exactly. The screen can only discard pixels
+/// eq. (8) rejects, so B, and with it M0, MX, MY and n_b, equal kExhaustive's on every frame
+/// (tests: BayerPixelScreen.*, BayerFrontEnd.ScreenedEqualsExhaustive*).
 ///
 /// The object is const and holds only parameters; process() is safe to call concurrently.
 class BayerHueFrontEnd {
  public:
   /// Largest supported frame width [px] (row buffers live on the stack).
   static constexpr int kMaxWidth = 2048;
-
-  /// Relaxation of the screen's inequalities [8-bit DN of the channel scale].
-  static constexpr int kScreenMarginDn = 4;
-
-  /// One linear condition sum_c a_c x_c >= bound on a raw colour x = (R, G, B), in fixed point
-  /// (coefficients in units of 1/32, |a_c| <= 32; bound already relaxed by the margin).
-  struct LinearBound {
-    std::array<std::int16_t, 3> a;  ///< coefficients of R, G, B [1/32]
-    std::int16_t bound;             ///< [DN / 32]
-  };
-  /// The conditions of eq. (8) inside one hexcone sector (unused entries always hold).
-  struct SectorBounds {
-    std::array<LinearBound, 4> bounds;
-    int count = 0;
-  };
 
   /// @param thresholds eq. (8) parameters
   /// @param pattern colour filter layout of the sensor
@@ -107,10 +86,8 @@ class BayerHueFrontEnd {
   int height() const { return height_; }
 
  private:
-  /// Marks in may_pass[u] (0/1) the cells of cell row v whose raw colour passes the screen.
-  void screen_cell_row(const cv::Mat& bayer, int v, std::uint8_t* may_pass) const noexcept;
   /// One pass over the frame: calls visit(x, y, b) with b = B(x, y) of eq. (8) for every pixel
-  /// of every examined cell; B = 0 everywhere else.
+  /// the screen keeps (every pixel in kExhaustive mode); B = 0 everywhere else.
   template <typename Visit>
   void scan(const cv::Mat& bayer, Visit&& visit) const noexcept;
   /// eq. (8) for pixel (x, y) (any pixel; reflect-101 at the frame border).
@@ -125,8 +102,7 @@ class BayerHueFrontEnd {
   int width_;
   int height_;
   std::array<int, 4> colour_{};  // colour index of the cell sites (row-major 2 x 2)
-  std::array<SectorBounds, 6> sectors_{};
-  int sector_count_ = 0;
+  internal::ScreenSetup screen_;  // the necessary condition of eq. (8) the screen tests
 };
 
 /// Convenience: runs the front end on the four cameras' frames (index = camera number - 1).

@@ -43,6 +43,11 @@ class HueDecisionTable {
            (q < p_length_[static_cast<std::size_t>(d)]);
   }
 
+  /// Least max(r, g, b) that passes V > thetaV (256: none).
+  int value_level() const noexcept { return v_min_; }
+  /// Least chroma max - min that passes S > thetaS at max(r, g, b) = mx in [0, 255] (256: none).
+  int chroma_min(int mx) const noexcept { return d_min_[static_cast<std::size_t>(mx)]; }
+
   /// accepts() on n colours given as three channel arrays; out[i] = 0 or 1 (branch-free loop).
   void accepts_many(const std::int32_t* r, const std::int32_t* g, const std::int32_t* b, int n,
                     std::uint8_t* out) const noexcept;

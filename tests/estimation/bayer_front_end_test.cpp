@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -74,10 +75,31 @@ TEST(BayerFrontEnd, GreenBlueYellowBackgroundIsRejected) {
     }
   }
   const BayerHueFrontEnd fe(zhao2011_red_flower_thresholds(), BayerPattern::kRGGB, 32, 32);
-  ImageMoments m;
-  ASSERT_EQ(fe.process(mosaic(rgb, BayerPattern::kRGGB), m), FrontEndStatus::kOk);
-  EXPECT_EQ(m.m0, 0);
-  EXPECT_FALSE(m.visible());
+  const cv::Mat b = fe.binary_image(mosaic(rgb, BayerPattern::kRGGB));
+  // No pixel is selected where its 3 x 3 neighbourhood has one colour (the demosaic returns
+  // that colour). At the hard band edges the demosaic mixes samples of two colours, and a few of
+  // those mixtures (yellow R over blue B: orange) do pass eq. (8); the exhaustive evaluation
+  // selects the same ones.
+  int inside_bands = 0;
+  for (int y = 1; y < 31; ++y) {
+    for (int x = 1; x < 31; ++x) {
+      bool one_colour = true;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          one_colour = one_colour && rgb.at<Rgb>(y + dy, x + dx) == rgb.at<Rgb>(y, x);
+        }
+      }
+      if (one_colour) {
+        ++inside_bands;
+        EXPECT_EQ(b.at<std::uint8_t>(y, x), 0) << x << ", " << y;
+      }
+    }
+  }
+  EXPECT_GT(inside_bands, 300);
+  const BayerHueFrontEnd exhaustive(zhao2011_red_flower_thresholds(), BayerPattern::kRGGB, 32, 32,
+                                    ScreenMode::kExhaustive);
+  EXPECT_EQ(cv::countNonZero(b != exhaustive.binary_image(mosaic(rgb, BayerPattern::kRGGB))), 0);
+  EXPECT_LT(cv::countNonZero(b), 20);
 }
 
 TEST(BayerFrontEnd, RedBandOnLeftBorder) {
@@ -218,18 +240,59 @@ TEST(BayerFrontEnd, ExhaustiveModeMatchesOpenCvOnHardEdges) {
   const cv::Mat bayer = synthetic_frame(203.37, 311.81, 14.0, 0.0, 7u);
   const cv::Mat mask = opencv_reference_mask(bayer, t);
   const BayerHueFrontEnd exhaustive(t, BayerPattern::kRGGB, 512, 512, ScreenMode::kExhaustive);
-  EXPECT_EQ(interior_differences(exhaustive.binary_image(bayer), mask), 0);
-  // The screened mode drops fringe pixels only: it never selects a pixel that eq. (8) on the
-  // exhaustive demosaic rejects, and it keeps the whole disc.
-  const BayerHueFrontEnd screened(t, BayerPattern::kRGGB, 512, 512, ScreenMode::kScreened);
   const cv::Mat all = exhaustive.binary_image(bayer);
-  const cv::Mat kept = screened.binary_image(bayer);
-  cv::Mat extra;
-  cv::compare(kept, all, extra, cv::CMP_GT);
-  EXPECT_EQ(cv::countNonZero(extra), 0);
+  EXPECT_EQ(interior_differences(all, mask), 0);
+  // The fringes are there (outside the disc), and the screened mode keeps every one of them:
+  // its screen only discards pixels eq. (8) rejects.
   cv::Mat disc = cv::Mat::zeros(512, 512, CV_8UC1);
   cv::circle(disc, cv::Point(203, 312), 16, cv::Scalar(1), cv::FILLED);
-  EXPECT_EQ(cv::countNonZero(kept & disc), cv::countNonZero(all & disc));
+  EXPECT_GT(cv::countNonZero(all) - cv::countNonZero(all & disc), 50);
+  const BayerHueFrontEnd screened(t, BayerPattern::kRGGB, 512, 512, ScreenMode::kScreened);
+  EXPECT_EQ(interior_differences(screened.binary_image(bayer), all), 0);
+  EXPECT_EQ(cv::countNonZero(screened.binary_image(bayer) != all), 0);
+}
+
+// Random colour fields: blocks of random colours (every hue, saturation and value), some
+// pixels replaced by random bytes (hard, noisy edges everywhere), for several threshold sets
+// and all four layouts; the screened front end's B equals the exhaustive one's pixel by pixel.
+TEST(BayerFrontEnd, ScreenedEqualsExhaustiveOnRandomFrames) {
+  const std::vector<HueThresholds> thresholds{
+      zhao2011_red_flower_thresholds(), HueThresholds{120.0, 20.0, 0.25, 40.0, 0.0},
+      HueThresholds{60.0, 10.0, 0.5, 100.0, 0.0}, HueThresholds{300.0, 45.0, 0.1, 10.0, 0.0},
+      HueThresholds{200.0, 180.0, 0.0, 0.0, 0.0}};
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_int_distribution<int> percent(0, 99);
+  int selected_total = 0;
+  for (const BayerPattern pattern : {BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG, BayerPattern::kGBRG}) {
+    cv::Mat rgb(128, 160, CV_8UC3);
+    for (int by = 0; by < rgb.rows; by += 4) {
+      for (int bx = 0; bx < rgb.cols; bx += 4) {
+        rgb(cv::Rect(bx, by, 4, 4)).setTo(cv::Scalar(byte(rng), byte(rng), byte(rng)));
+      }
+    }
+    cv::Mat bayer = mosaic(rgb, pattern);
+    for (int y = 0; y < bayer.rows; ++y) {
+      for (int x = 0; x < bayer.cols; ++x) {
+        if (percent(rng) < 10) {
+          bayer.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(byte(rng));
+        }
+      }
+    }
+    for (const HueThresholds& t : thresholds) {
+      const BayerHueFrontEnd exhaustive(t, pattern, bayer.cols, bayer.rows, ScreenMode::kExhaustive);
+      const BayerHueFrontEnd screened(t, pattern, bayer.cols, bayer.rows, ScreenMode::kScreened);
+      const cv::Mat a = exhaustive.binary_image(bayer);
+      EXPECT_EQ(cv::countNonZero(screened.binary_image(bayer) != a), 0)
+          << "pattern " << static_cast<int>(pattern) << " hue " << t.hue_center_deg;
+      ImageMoments ma, mb;
+      ASSERT_EQ(exhaustive.process(bayer, ma), FrontEndStatus::kOk);
+      ASSERT_EQ(screened.process(bayer, mb), FrontEndStatus::kOk);
+      EXPECT_EQ(ma, mb);
+      selected_total += cv::countNonZero(a);
+    }
+  }
+  EXPECT_GT(selected_total, 1000);  // the frames do contain selected pixels
 }
 
 }  // namespace

@@ -1,0 +1,243 @@
+// The pixel screen's necessary condition (from the eq. (8) thresholds) and its kernels: the
+// kernel body (bayer_pixel_screen_kernel.inl) is compiled once with SSE2 (the x86-64 baseline)
+// and once with __attribute__((target("avx2"))); screen_kernels() picks by
+// __builtin_cpu_supports("avx2"). Other architectures get the SSE2-shaped body on plain scalar
+// "vectors" of one byte.
+#include "estimation/bayer_pixel_screen.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SACCADE_SCREEN_X86 1
+#endif
+
+namespace saccade::estimation::internal {
+
+namespace {
+
+constexpr int kR = 0;
+constexpr int kG = 1;
+constexpr int kB = 2;
+
+// Channel roles (max, mid, min) of the hexcone sector [60 j, 60 j + 60) deg and whether the hue
+// rises with (mid - min) / d (even j) or falls with (max - mid) / d (odd j).
+struct SectorRoles {
+  int max, mid, min;
+  bool rising;
+};
+constexpr std::array<SectorRoles, 6> kSectorRoles{{
+    {kR, kG, kB, true},
+    {kG, kR, kB, false},
+    {kG, kB, kR, true},
+    {kB, kG, kR, false},
+    {kB, kR, kG, true},
+    {kR, kB, kG, false},
+}};
+
+// Margin against the rounding of the window's ends [deg] and of the bounds [DN].
+constexpr double kHueMarginDeg = 1e-6;
+constexpr double kBoundMarginDn = 1e-6;
+
+}  // namespace
+
+ScreenSetup make_screen_setup(const HueThresholds& thresholds, const HueDecisionTable& table,
+                              const std::array<int, 4>& colour) {
+  ScreenSetup setup;
+  setup.colour = colour;
+  const int v_min = table.value_level();
+  int d0 = 256;  // d_min(M) for the least admissible M (d_min is non-decreasing; min for safety)
+  for (int m = std::min(v_min, 255); m <= 255; ++m) {
+    d0 = std::min(d0, table.chroma_min(m));
+  }
+  // The window (c - thetaH, c + thetaH) in standard hue, widened by the margin.
+  const double c = wrap_hue_deg(thresholds.hue_center_deg - thresholds.hue_offset_deg);
+  const double half = thresholds.hue_half_width_deg + kHueMarginDeg;
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  std::array<std::array<double, 3>, 3> bound{};  // bound[max][o]: least x_max - x_o, or infinity
+  for (auto& row : bound) {
+    row.fill(kNever);
+  }
+  for (int j = 0; j < 6; ++j) {
+    double fa = kNever;
+    double fb = -kNever;
+    for (const double shift : {-360.0, 0.0, 360.0}) {
+      const double lo = std::max(60.0 * j, c - half + shift);
+      const double hi = std::min(60.0 * (j + 1), c + half + shift);
+      if (lo <= hi) {
+        fa = std::min(fa, (lo - 60.0 * j) / 60.0);
+        fb = std::max(fb, (hi - 60.0 * j) / 60.0);
+      }
+    }
+    if (!(fa <= fb)) {
+      continue;  // the window misses this sector
+    }
+    fa = std::clamp(fa, 0.0, 1.0);
+    fb = std::clamp(fb, 0.0, 1.0);
+    const SectorRoles& r = kSectorRoles[static_cast<std::size_t>(j)];
+    auto& b = bound[static_cast<std::size_t>(r.max)];
+    const double max_minus_mid = (r.rising ? 1.0 - fb : fa) * d0;
+    b[static_cast<std::size_t>(r.min)] = std::min(b[static_cast<std::size_t>(r.min)], static_cast<double>(d0));
+    b[static_cast<std::size_t>(r.mid)] = std::min(b[static_cast<std::size_t>(r.mid)], max_minus_mid);
+  }
+  for (int ch = 0; ch < 3; ++ch) {
+    const auto& b = bound[static_cast<std::size_t>(ch)];
+    int other = 0;
+    ScreenGroup g;
+    g.channel = ch;
+    g.v_min = v_min;
+    bool used = false;
+    for (int o = 0; o < 3; ++o) {
+      if (o == ch) {
+        continue;
+      }
+      const double value = b[static_cast<std::size_t>(o)];
+      if (value == kNever) {
+        continue;
+      }
+      used = true;
+      g.other[static_cast<std::size_t>(other)] = o;
+      g.k[static_cast<std::size_t>(other)] = static_cast<int>(std::ceil(value - kBoundMarginDn));
+      ++other;
+    }
+    if (!used) {
+      continue;  // no touched sector has this channel as its largest
+    }
+    // A channel that is the largest in a touched sector has both others bounded there.
+    setup.groups[static_cast<std::size_t>(setup.group_count++)] = g;
+    setup.group_mask |= 1 << ch;
+  }
+  return setup;
+}
+
+bool screen_passes(const ScreenSetup& setup, int r, int g, int b) noexcept {
+  const std::array<int, 3> x{r, g, b};
+  for (int i = 0; i < setup.group_count; ++i) {
+    const ScreenGroup& s = setup.groups[static_cast<std::size_t>(i)];
+    const int top = x[static_cast<std::size_t>(s.channel)];
+    bool pass = top >= s.v_min;
+    for (std::size_t o = 0; o < 2; ++o) {
+      if (s.k[o] > 0) {
+        pass = pass && top - x[static_cast<std::size_t>(s.other[o])] >= s.k[o];
+      }
+    }
+    if (pass) {
+      return true;
+    }
+  }
+  return false;
+}
+
+#if defined(SACCADE_SCREEN_X86)
+
+namespace sse2 {
+#define SACCADE_KERNEL_TARGET
+using Vec = __m128i;
+constexpr int kLanes = 16;
+inline Vec load(const std::uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
+inline void store(std::uint8_t* p, Vec v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+inline Vec set1(int v) { return _mm_set1_epi8(static_cast<char>(v)); }
+inline Vec avg(Vec a, Vec b) { return _mm_avg_epu8(a, b); }
+inline Vec subs(Vec a, Vec b) { return _mm_subs_epu8(a, b); }
+inline Vec min8(Vec a, Vec b) { return _mm_min_epu8(a, b); }
+inline Vec max8(Vec a, Vec b) { return _mm_max_epu8(a, b); }
+inline Vec and_(Vec a, Vec b) { return _mm_and_si128(a, b); }
+inline Vec or_(Vec a, Vec b) { return _mm_or_si128(a, b); }
+inline Vec xor_(Vec a, Vec b) { return _mm_xor_si128(a, b); }
+inline Vec sub8(Vec a, Vec b) { return _mm_sub_epi8(a, b); }
+inline std::uint64_t nonzero_bits(Vec v) {
+  const int zero = _mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128()));
+  return static_cast<std::uint64_t>(~zero & 0xFFFF);
+}
+inline void deinterleave_block(const std::uint8_t* raw, std::uint8_t* e, std::uint8_t* o) {
+  const Vec a = load(raw);
+  const Vec b = load(raw + 16);
+  const Vec low = _mm_set1_epi16(0x00FF);
+  store(e, _mm_packus_epi16(_mm_and_si128(a, low), _mm_and_si128(b, low)));
+  store(o, _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8)));
+}
+#include "estimation/bayer_pixel_screen_kernel.inl"
+#undef SACCADE_KERNEL_TARGET
+}  // namespace sse2
+
+namespace avx2 {
+#define SACCADE_KERNEL_TARGET __attribute__((target("avx2")))
+using Vec = __m256i;
+constexpr int kLanes = 32;
+SACCADE_KERNEL_TARGET inline Vec load(const std::uint8_t* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+SACCADE_KERNEL_TARGET inline void store(std::uint8_t* p, Vec v) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v);
+}
+SACCADE_KERNEL_TARGET inline Vec set1(int v) { return _mm256_set1_epi8(static_cast<char>(v)); }
+SACCADE_KERNEL_TARGET inline Vec avg(Vec a, Vec b) { return _mm256_avg_epu8(a, b); }
+SACCADE_KERNEL_TARGET inline Vec subs(Vec a, Vec b) { return _mm256_subs_epu8(a, b); }
+SACCADE_KERNEL_TARGET inline Vec min8(Vec a, Vec b) { return _mm256_min_epu8(a, b); }
+SACCADE_KERNEL_TARGET inline Vec max8(Vec a, Vec b) { return _mm256_max_epu8(a, b); }
+SACCADE_KERNEL_TARGET inline Vec and_(Vec a, Vec b) { return _mm256_and_si256(a, b); }
+SACCADE_KERNEL_TARGET inline Vec or_(Vec a, Vec b) { return _mm256_or_si256(a, b); }
+SACCADE_KERNEL_TARGET inline Vec xor_(Vec a, Vec b) { return _mm256_xor_si256(a, b); }
+SACCADE_KERNEL_TARGET inline Vec sub8(Vec a, Vec b) { return _mm256_sub_epi8(a, b); }
+SACCADE_KERNEL_TARGET inline std::uint64_t nonzero_bits(Vec v) {
+  const auto zero = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(v, _mm256_setzero_si256())));
+  return static_cast<std::uint64_t>(~zero);
+}
+SACCADE_KERNEL_TARGET inline void deinterleave_block(const std::uint8_t* raw, std::uint8_t* e, std::uint8_t* o) {
+  const Vec a = load(raw);
+  const Vec b = load(raw + 32);
+  const Vec low = _mm256_set1_epi16(0x00FF);
+  // packus works per 128-bit half: reorder the 64-bit quarters 0, 2, 1, 3 afterwards.
+  store(e, _mm256_permute4x64_epi64(_mm256_packus_epi16(_mm256_and_si256(a, low), _mm256_and_si256(b, low)), 0xD8));
+  store(o, _mm256_permute4x64_epi64(_mm256_packus_epi16(_mm256_srli_epi16(a, 8), _mm256_srli_epi16(b, 8)), 0xD8));
+}
+#include "estimation/bayer_pixel_screen_kernel.inl"
+#undef SACCADE_KERNEL_TARGET
+}  // namespace avx2
+
+#else  // not x86-64: one-byte "vectors"
+
+namespace sse2 {
+#define SACCADE_KERNEL_TARGET
+using Vec = std::uint8_t;
+constexpr int kLanes = 1;
+inline Vec load(const std::uint8_t* p) { return *p; }
+inline void store(std::uint8_t* p, Vec v) { *p = v; }
+inline Vec set1(int v) { return static_cast<Vec>(v); }
+inline Vec avg(Vec a, Vec b) { return static_cast<Vec>((a + b + 1) >> 1); }
+inline Vec subs(Vec a, Vec b) { return static_cast<Vec>(a > b ? a - b : 0); }
+inline Vec min8(Vec a, Vec b) { return a < b ? a : b; }
+inline Vec max8(Vec a, Vec b) { return a > b ? a : b; }
+inline Vec and_(Vec a, Vec b) { return static_cast<Vec>(a & b); }
+inline Vec or_(Vec a, Vec b) { return static_cast<Vec>(a | b); }
+inline Vec xor_(Vec a, Vec b) { return static_cast<Vec>(a ^ b); }
+inline Vec sub8(Vec a, Vec b) { return static_cast<Vec>(a - b); }
+inline std::uint64_t nonzero_bits(Vec v) { return v != 0 ? 1u : 0u; }
+inline void deinterleave_block(const std::uint8_t* raw, std::uint8_t* e, std::uint8_t* o) {
+  *e = raw[0];
+  *o = raw[1];
+}
+#include "estimation/bayer_pixel_screen_kernel.inl"
+#undef SACCADE_KERNEL_TARGET
+}  // namespace sse2
+
+#endif
+
+const ScreenKernels& sse2_screen_kernels() noexcept {
+  static const ScreenKernels kernels{&sse2::deinterleave, &sse2::screen_row, "sse2"};
+  return kernels;
+}
+
+const ScreenKernels& screen_kernels() noexcept {
+#if defined(SACCADE_SCREEN_X86)
+  static const ScreenKernels avx2_kernels{&avx2::deinterleave, &avx2::screen_row, "avx2"};
+  static const bool has_avx2 = __builtin_cpu_supports("avx2") != 0;
+  return has_avx2 ? avx2_kernels : sse2_screen_kernels();
+#else
+  return sse2_screen_kernels();
+#endif
+}
+
+}  // namespace saccade::estimation::internal

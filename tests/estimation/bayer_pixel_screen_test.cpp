@@ -1,0 +1,148 @@
+// The front end's pixel screen (bayer_pixel_screen.hpp) is conservative: its necessary
+// condition holds for every 8-bit colour eq. (8) accepts (all 2^24 colours, several threshold
+// sets), and its SIMD demosaic equals the scalar reference demosaic (BayerHueFrontEnd::
+// demosaic_rgb) at every pixel of random frames, for all four Bayer layouts and both
+// instruction sets. Together: the screened front end equals the exhaustive one on any frame.
+#include "estimation/bayer_pixel_screen.hpp"
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimation/bayer_front_end.hpp"
+
+namespace saccade::estimation {
+namespace {
+
+std::vector<HueThresholds> threshold_sets() {
+  return {
+      zhao2011_red_flower_thresholds(),                   // red, window across hue 0
+      HueThresholds{120.0, 20.0, 0.25, 40.0, 0.0},        // green, one sector boundary inside
+      HueThresholds{60.0, 10.0, 0.5, 100.0, 0.0},         // yellow: max channel R or G (two groups)
+      HueThresholds{300.0, 45.0, 0.1, 10.0, 0.0},         // magenta, wide: three sectors
+      HueThresholds{200.0, 180.0, 0.0, 0.0, 0.0},         // everything saturated at all
+      HueThresholds{240.0, 1.0, 0.9, 200.0, 0.0},         // narrow blue, high S and V
+  };
+}
+
+TEST(BayerPixelScreen, PassesEveryColourEq8Accepts) {
+  const std::array<int, 4> rggb{0, 1, 1, 2};
+  for (const HueThresholds& t : threshold_sets()) {
+    const HueDecisionTable table(t);
+    const internal::ScreenSetup setup = internal::make_screen_setup(t, table, rggb);
+    long accepted = 0;
+    long missed = 0;
+    long passed = 0;
+    for (int r = 0; r < 256; ++r) {
+      for (int g = 0; g < 256; ++g) {
+        for (int b = 0; b < 256; ++b) {
+          const bool pass = internal::screen_passes(setup, r, g, b);
+          const bool accept = table.accepts(r, g, b);
+          passed += pass ? 1 : 0;
+          accepted += accept ? 1 : 0;
+          missed += accept && !pass ? 1 : 0;
+        }
+      }
+    }
+    EXPECT_EQ(missed, 0) << "hue centre " << t.hue_center_deg;
+    EXPECT_GT(accepted, 0) << "hue centre " << t.hue_center_deg;
+    if (t.hue_center_deg == zhao2011_red_flower_thresholds().hue_center_deg) {
+      // Zhao's screen (R >= 77, R - G >= 17, R - B >= 18, see the next test) passes
+      // sum over R = 77..255 of (R - 16) (R - 17) colours: 27 % of the cube, not all of it.
+      long expected = 0;
+      for (long r = 77; r <= 255; ++r) {
+        expected += (r - 16) * (r - 17);
+      }
+      EXPECT_EQ(passed, expected);
+    }
+  }
+}
+
+TEST(BayerPixelScreen, ZhaoScreenIsTheHandDerivedCondition) {
+  // Zhao's window in standard hue is (-15.1, 18.7) deg: sectors 5 and 0, R largest in both.
+  // v_min = 77 (V > 76); d0 = d_min(77) = 24 (24 / 77 = 0.312 > 0.3, 23 / 77 = 0.299).
+  // Sector 0 (rising, fb = 18.7 / 60): R - G >= (1 - 0.3117) 24 = 16.52 -> 17, R - B >= 24.
+  // Sector 5 (falling, fa = 44.9 / 60): R - B >= 0.7483 * 24 = 17.96 -> 18, R - G >= 24.
+  // Group R: k_G = min(17, 24) = 17, k_B = min(24, 18) = 18.
+  const HueThresholds t = zhao2011_red_flower_thresholds();
+  const internal::ScreenSetup s = internal::make_screen_setup(t, HueDecisionTable(t), {0, 1, 1, 2});
+  ASSERT_EQ(s.group_count, 1);
+  EXPECT_EQ(s.groups[0].channel, 0);
+  EXPECT_EQ(s.groups[0].v_min, 77);
+  EXPECT_EQ(s.groups[0].other[0], 1);
+  EXPECT_EQ(s.groups[0].k[0], 17);
+  EXPECT_EQ(s.groups[0].other[1], 2);
+  EXPECT_EQ(s.groups[0].k[1], 18);
+}
+
+// Runs one kernel set over a frame as the front end does and returns the survivors' colours
+// (R, G, B per pixel; -1 where the pixel did not survive).
+std::vector<std::array<int, 3>> kernel_colours(const internal::ScreenKernels& k, const internal::ScreenSetup& setup,
+                                               const cv::Mat& bayer) {
+  const int w = bayer.cols;
+  const int h = bayer.rows;
+  const int n = w / 2;
+  const int stride = n + 2 * internal::kPlanePad;
+  std::vector<std::uint8_t> storage(static_cast<std::size_t>(h * 2 * stride), 0);
+  const auto plane = [&](int y, int p) { return storage.data() + (y * 2 + p) * stride + internal::kPlanePad; };
+  for (int y = 0; y < h; ++y) {
+    k.deinterleave(bayer.ptr<std::uint8_t>(y), n, plane(y, 0), plane(y, 1));
+  }
+  std::vector<std::array<int, 3>> out(static_cast<std::size_t>(w * h), std::array<int, 3>{-1, -1, -1});
+  std::vector<internal::Survivor> survivors(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    const int above = y > 0 ? y - 1 : 1;
+    const int below = y + 1 < h ? y + 1 : h - 2;
+    const std::uint8_t* const rows[3][2] = {
+        {plane(above, 0), plane(above, 1)}, {plane(y, 0), plane(y, 1)}, {plane(below, 0), plane(below, 1)}};
+    const int count = k.screen_row(setup, rows, n, y & 1, survivors.data());
+    for (int i = 0; i < count; ++i) {
+      const internal::Survivor& s = survivors[static_cast<std::size_t>(i)];
+      out[static_cast<std::size_t>(y * w + s.x)] = {s.r, s.g, s.b};
+    }
+  }
+  return out;
+}
+
+TEST(BayerPixelScreen, KernelDemosaicIsExact) {
+  // A screen that keeps every pixel whose largest channel is >= 1, on frames of random bytes
+  // in [1, 255] (every 4-sample rounding case occurs many times): every pixel survives, with
+  // the reference demosaic's colour. Width 100 is not a multiple of the lane count (tail lanes).
+  internal::ScreenSetup keep_all;
+  for (int c = 0; c < 3; ++c) {
+    keep_all.groups[static_cast<std::size_t>(c)] = internal::ScreenGroup{c, 1, {(c + 1) % 3, (c + 2) % 3}, {0, 0}};
+  }
+  keep_all.group_count = 3;
+  keep_all.group_mask = 7;
+  std::mt19937 rng(1234);
+  std::uniform_int_distribution<int> byte(1, 255);
+  std::vector<const internal::ScreenKernels*> kernels{&internal::sse2_screen_kernels(), &internal::screen_kernels()};
+  for (const BayerPattern pattern : {BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG, BayerPattern::kGBRG}) {
+    for (const cv::Size size : {cv::Size(512, 64), cv::Size(100, 6)}) {
+      cv::Mat bayer(size, CV_8UC1);
+      for (int y = 0; y < size.height; ++y) {
+        for (int x = 0; x < size.width; ++x) {
+          bayer.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(byte(rng));
+        }
+      }
+      const BayerHueFrontEnd reference(zhao2011_red_flower_thresholds(), pattern, size.width, size.height);
+      static const std::array<std::array<int, 4>, 4> kColours{{{0, 1, 1, 2}, {2, 1, 1, 0}, {1, 0, 2, 1}, {1, 2, 0, 1}}};
+      keep_all.colour = kColours[static_cast<std::size_t>(pattern)];
+      for (const internal::ScreenKernels* k : kernels) {
+        const std::vector<std::array<int, 3>> got = kernel_colours(*k, keep_all, bayer);
+        int wrong = 0;
+        for (int y = 0; y < size.height; ++y) {
+          for (int x = 0; x < size.width; ++x) {
+            wrong += got[static_cast<std::size_t>(y * size.width + x)] != reference.demosaic_rgb(bayer, x, y) ? 1 : 0;
+          }
+        }
+        EXPECT_EQ(wrong, 0) << k->isa << " pattern " << static_cast<int>(pattern) << " width " << size.width;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace saccade::estimation
