@@ -73,6 +73,189 @@ bool frame_ok(const cv::Mat& frame) {
 }
 
 }  // namespace
+
+/// Pixels per chunk of the step's per-pixel loop.
+inline constexpr int kChunk = 128;
+/// Non-target centres tried first on every pixel of a chunk (the nearest by position).
+inline constexpr int kFirstCentres = 4;
+
+/// One set of cluster centres in the scaled feature space, structure of arrays.
+struct CentreArrays {
+  const float* y;
+  const float* u;
+  const float* v;
+  const float* px;
+  const float* py;
+};
+
+/// Scratch of classify_chunk: the pixels still undecided after the first centres.
+struct ChunkScratch {
+  alignas(32) float y[kChunk];
+  alignas(32) float u[kChunk];
+  alignas(32) float v[kChunk];
+  alignas(32) float x[kChunk];
+  alignas(32) float d_t[kChunk];
+  alignas(32) float d_n[kChunk];
+  alignas(32) int index[kChunk];
+};
+
+/// Oike et al., eq. (3)-(4) on one chunk of len pixels (scaled colour ky, ku, kv, position fx,
+/// row position fy): d_ti[i][q] the distance of pixel q to target centre i, d_t[q] their
+/// minimum, and d_n[q] the distance to the nearest non-target centre wherever d_t[q] < d_n[q]
+/// (a target pixel); elsewhere d_n[q] is some non-target distance <= d_t[q], which decides the
+/// pixel (non-target) as the true minimum would. The non-target centres are taken in `order`:
+/// its first `first` entries on every pixel, the rest only on the pixels still undecided then
+/// (compacted into scratch), so background pixels stop after the few nearest centres. Every
+/// distance is the same float expression in the same order as a plain loop over all centres,
+/// and a minimum does not depend on the order it is taken in: d_t, and d_n on target pixels,
+/// are bit-identical to the exhaustive loop's. Built for AVX2 and the baseline (no FMA: the
+/// products and sums round as in the baseline).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void classify_chunk(int len, const float* ky, const float* ku, const float* kv, const float* fx, float fy_pos,
+                    const CentreArrays& tc, int n, const CentreArrays& nc, const int* order, int m_all, int first,
+                    float* __restrict d_t, float* __restrict d_n, float (*__restrict d_ti)[kChunk],
+                    ChunkScratch& s) noexcept {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (int q = 0; q < len; ++q) {
+    d_t[q] = kInf;
+    d_n[q] = kInf;
+  }
+  for (int i = 0; i < n; ++i) {
+    const float cy = tc.y[i], cu = tc.u[i], cv = tc.v[i], cx = tc.px[i];
+    const float row_term = (tc.py[i] - fy_pos) * (tc.py[i] - fy_pos);
+    float* di = d_ti[i];
+    for (int q = 0; q < len; ++q) {
+      const float a = cy - ky[q];
+      const float b = cu - ku[q];
+      const float c = cv - kv[q];
+      const float g = cx - fx[q];
+      di[q] = a * a + b * b + c * c + g * g + row_term;
+    }
+    for (int q = 0; q < len; ++q) {
+      d_t[q] = di[q] < d_t[q] ? di[q] : d_t[q];
+    }
+  }
+  const int head = std::min(first, m_all);
+  for (int jj = 0; jj < head; ++jj) {
+    const int j = order[jj];
+    const float cy = nc.y[j], cu = nc.u[j], cv = nc.v[j], cx = nc.px[j];
+    const float row_term = (nc.py[j] - fy_pos) * (nc.py[j] - fy_pos);
+    for (int q = 0; q < len; ++q) {
+      const float a = cy - ky[q];
+      const float b = cu - ku[q];
+      const float c = cv - kv[q];
+      const float g = cx - fx[q];
+      const float d = a * a + b * b + c * c + g * g + row_term;
+      d_n[q] = d < d_n[q] ? d : d_n[q];
+    }
+  }
+  if (head == m_all) {
+    return;
+  }
+  // Compact the undecided pixels (d_t < d_n so far), branch-free.
+  int k = 0;
+  for (int q = 0; q < len; ++q) {
+    s.index[k] = q;
+    s.y[k] = ky[q];
+    s.u[k] = ku[q];
+    s.v[k] = kv[q];
+    s.x[k] = fx[q];
+    s.d_n[k] = d_n[q];
+    k += d_t[q] < d_n[q] ? 1 : 0;
+  }
+  for (int jj = head; jj < m_all; ++jj) {
+    const int j = order[jj];
+    const float cy = nc.y[j], cu = nc.u[j], cv = nc.v[j], cx = nc.px[j];
+    const float row_term = (nc.py[j] - fy_pos) * (nc.py[j] - fy_pos);
+    for (int q = 0; q < k; ++q) {
+      const float a = cy - s.y[q];
+      const float b = cu - s.u[q];
+      const float c = cv - s.v[q];
+      const float g = cx - s.x[q];
+      const float d = a * a + b * b + c * c + g * g + row_term;
+      s.d_n[q] = d < s.d_n[q] ? d : s.d_n[q];
+    }
+  }
+  for (int q = 0; q < k; ++q) {
+    d_n[s.index[q]] = s.d_n[q];
+  }
+}
+
+/// The chunk's colours: raw[c][q] = Y, U, V of pixel q (bgr_to_yuv, unclipped floats), and the
+/// scaled feature ky, ku, kv = sqrt(w) * (Y, U, V), fx = sp * (x0 + q - cx0). The same float
+/// expressions as bgr_to_yuv, lane by lane (no FMA in either build), so bit-identical to it.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void convert_chunk(const std::uint8_t* px, int len, int x0, double cx0, float sy, float su, float sv, float sp,
+                   float (*__restrict raw)[kChunk], float* __restrict ky, float* __restrict ku, float* __restrict kv,
+                   float* __restrict fx) noexcept {
+  // Bytes to floats in one contiguous loop (B, G, R interleaved), then the colour loop reads
+  // them with stride 3.
+  alignas(32) float bgr[3 * kChunk];
+  for (int q = 0; q < 3 * len; ++q) {
+    bgr[q] = px[q];
+  }
+  for (int q = 0; q < len; ++q) {
+    const float bf = bgr[3 * q];
+    const float gf = bgr[3 * q + 1];
+    const float rf = bgr[3 * q + 2];
+    const float y = 0.299f * rf + 0.587f * gf + 0.114f * bf;
+    const float u = -0.147108f * rf - 0.288804f * gf + 0.435912f * bf + 128.0f;
+    const float v = 0.614777f * rf - 0.514799f * gf - 0.099978f * bf + 128.0f;
+    raw[0][q] = y;
+    raw[1][q] = u;
+    raw[2][q] = v;
+    ky[q] = sy * y;
+    ku[q] = su * u;
+    kv[q] = sv * v;
+  }
+  for (int q = 0; q < len; ++q) {
+    fx[q] = sp * static_cast<float>(x0 + q - cx0);
+  }
+}
+
+/// order[0..first) := the `first` non-target centres nearest (scaled position) to (x, y), the
+/// others after them; m_all <= kMaxNonTargetCentres + kMaxInteriorCentres.
+void order_centres(const CentreArrays& nc, int m_all, float x, float y, int first, int* order) noexcept {
+  float best_d[kFirstCentres];
+  int best_j[kFirstCentres];
+  const int keep = std::min({first, m_all, kFirstCentres});
+  int kept = 0;
+  for (int j = 0; j < m_all; ++j) {
+    const float dx = nc.px[j] - x;
+    const float dy = nc.py[j] - y;
+    const float d = dx * dx + dy * dy;
+    int pos = kept < keep ? kept++ : keep;
+    while (pos > 0 && best_d[pos - 1] > d) {
+      if (pos < keep) {
+        best_d[pos] = best_d[pos - 1];
+        best_j[pos] = best_j[pos - 1];
+      }
+      --pos;
+    }
+    if (pos < keep) {
+      best_d[pos] = d;
+      best_j[pos] = j;
+    }
+  }
+  int k = 0;
+  for (int i = 0; i < kept; ++i) {
+    order[k++] = best_j[i];
+  }
+  for (int j = 0; j < m_all; ++j) {
+    bool taken = false;
+    for (int i = 0; i < kept; ++i) {
+      taken = taken || best_j[i] == j;
+    }
+    if (!taken) {
+      order[k++] = j;
+    }
+  }
+}
+
 }  // namespace internal
 
 KMeansTracker::KMeansTracker(const KMeansTrackerParams& params) : params_(params) {
@@ -347,7 +530,13 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   // Pixels are processed in chunks of one row's span, structure-of-arrays, with the centre loop
   // outside and the pixel loop inside: the inner loops are element-wise (no reduction) and
   // vectorise across pixels.
-  constexpr int kChunk = 128;
+  constexpr int kChunk = internal::kChunk;
+  const internal::CentreArrays tc_arrays{tc.y, tc.u, tc.v, tc.px, tc.py};
+  const internal::CentreArrays nc_arrays{nc.y, nc.u, nc.v, nc.px, nc.py};
+  constexpr int kOrderSlots = 8;
+  int order[kOrderSlots][kMaxNonTargetCentres + kMaxInteriorCentres];
+  bool order_ready[kOrderSlots] = {};
+  internal::ChunkScratch scratch;
   alignas(32) float ky[kChunk];
   alignas(32) float ku[kChunk];
   alignas(32) float kv[kChunk];
@@ -356,7 +545,6 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   alignas(32) float d_t[kChunk];
   alignas(32) float d_n[kChunk];
   alignas(32) float d_ti[kMaxTargetCentres][kChunk];  // distance to each target centre
-  constexpr float kInf = std::numeric_limits<float>::infinity();
   for (int y = raster.row_begin(); y <= raster.row_end(); ++y) {
     int xb = 0;
     int xe = -1;
@@ -372,48 +560,17 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
     for (int x0 = xb; x0 <= xe; x0 += kChunk) {
       const int len = std::min(kChunk, xe - x0 + 1);
       const std::uint8_t* px = row + 3 * x0;
-      for (int q = 0; q < len; ++q) {
-        const auto k = bgr_to_yuv(px[3 * q], px[3 * q + 1], px[3 * q + 2]);
-        raw[0][q] = k[0];
-        raw[1][q] = k[1];
-        raw[2][q] = k[2];
-        ky[q] = sc.sy * k[0];
-        ku[q] = sc.su * k[1];
-        kv[q] = sc.sv * k[2];
-        fx[q] = sc.sp * static_cast<float>(x0 + q - cx0);
-        d_t[q] = kInf;
-        d_n[q] = kInf;
+      internal::convert_chunk(px, len, x0, cx0, sc.sy, sc.su, sc.sv, sc.sp, raw, ky, ku, kv, fx);
+      // Oike et al., eq. (3)-(4): nearest target and non-target centre (see classify_chunk).
+      // The order only decides how soon background pixels stop (never a result): refreshed
+      // every 4th row per chunk slot, as the nearest centres change slowly down the ellipse.
+      const int slot = std::min((x0 - xb) / kChunk, kOrderSlots - 1);
+      if ((y - raster.row_begin()) % 4 == 0 || !order_ready[slot]) {
+        internal::order_centres(nc_arrays, m_all, fx[len / 2], fy_pos, internal::kFirstCentres, order[slot]);
+        order_ready[slot] = true;
       }
-      // Oike et al., eq. (3): distance to every target centre, then the nearest (select-free
-      // loops, so they vectorise; the argmin is taken later for target pixels only).
-      for (int i = 0; i < n; ++i) {
-        const float cy = tc.y[i], cu = tc.u[i], cv = tc.v[i], cx = tc.px[i];
-        const float row_term = (tc.py[i] - fy_pos) * (tc.py[i] - fy_pos);
-        float* di = d_ti[i];
-        for (int q = 0; q < len; ++q) {
-          const float a = cy - ky[q];
-          const float b = cu - ku[q];
-          const float c = cv - kv[q];
-          const float g = cx - fx[q];
-          di[q] = a * a + b * b + c * c + g * g + row_term;
-        }
-        for (int q = 0; q < len; ++q) {
-          d_t[q] = di[q] < d_t[q] ? di[q] : d_t[q];
-        }
-      }
-      // Oike et al., eq. (4): nearest non-target centre (contour samples, then interior ones).
-      for (int j = 0; j < m_all; ++j) {
-        const float cy = nc.y[j], cu = nc.u[j], cv = nc.v[j], cx = nc.px[j];
-        const float row_term = (nc.py[j] - fy_pos) * (nc.py[j] - fy_pos);
-        for (int q = 0; q < len; ++q) {
-          const float a = cy - ky[q];
-          const float b = cu - ku[q];
-          const float c = cv - kv[q];
-          const float g = cx - fx[q];
-          const float d = a * a + b * b + c * c + g * g + row_term;
-          d_n[q] = d < d_n[q] ? d : d_n[q];
-        }
-      }
+      internal::classify_chunk(len, ky, ku, kv, fx, fy_pos, tc_arrays, n, nc_arrays, order[slot], m_all,
+                               internal::kFirstCentres, d_t, d_n, d_ti, scratch);
       for (int q = 0; q < len; ++q) {
         if (!(d_t[q] < d_n[q])) {
           if (k_sectors > 0) {
