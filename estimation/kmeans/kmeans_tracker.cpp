@@ -526,6 +526,27 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
     c.setZero();
   }
 
+  struct Run {
+    int label = -1;
+    int count = 0;
+    double sum[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  } run;
+  const auto flush = [&] {
+    if (run.label >= kMaxTargetCentres) {
+      const auto k = static_cast<std::size_t>(run.label - kMaxTargetCentres);
+      sector_count[k] += run.count;
+      for (int c = 0; c < 5; ++c) {
+        sector_sum[k][c] += run.sum[c];
+      }
+    } else if (run.label >= 0) {
+      const auto i = static_cast<std::size_t>(run.label);
+      cluster_count[i] += run.count;
+      for (int c = 0; c < 5; ++c) {
+        cluster_sum[i][c] += run.sum[c];
+      }
+    }
+    run = Run{};
+  };
   const EllipseRaster raster(ellipse, j_, frame.cols, frame.rows);
   // Pixels are processed in chunks of one row's span, structure-of-arrays, with the centre loop
   // outside and the pixel loop inside: the inner loops are element-wise (no reduction) and
@@ -571,44 +592,43 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
       }
       internal::classify_chunk(len, ky, ku, kv, fx, fy_pos, tc_arrays, n, nc_arrays, order[slot], m_all,
                                internal::kFirstCentres, d_t, d_n, d_ti, scratch);
+      // Per-pixel sums, accumulated over runs of pixels with the same label (target cluster i,
+      // or kMaxTargetCentres + interior sector k) in registers and added to the label's sums
+      // when the label changes: labels are piecewise constant along a row.
       for (int q = 0; q < len; ++q) {
+        const double dx = x0 + q - cx0;
+        int label = -1;
         if (!(d_t[q] < d_n[q])) {
           if (k_sectors > 0) {
-            const double dx = x0 + q - cx0;
-            const int k = std::min(
-                k_sectors - 1, static_cast<int>(internal::diamond_angle(dx, dy) * sector_per_unit));
-            ++sector_count[static_cast<std::size_t>(k)];
-            Eigen::Matrix<double, 5, 1>& ss = sector_sum[static_cast<std::size_t>(k)];
-            ss[0] += raw[0][q];
-            ss[1] += raw[1][q];
-            ss[2] += raw[2][q];
-            ss[3] += dx;
-            ss[4] += dy;
+            label = kMaxTargetCentres +
+                    std::min(k_sectors - 1, static_cast<int>(internal::diamond_angle(dx, dy) * sector_per_unit));
           }
-          continue;
-        }
-        // Target pixel: r(u) = d_N / (d_N + d_T), eq. (9).
-        r_sum += static_cast<double>(d_n[q]) / (static_cast<double>(d_n[q]) + d_t[q]);
-        const double dx = x0 + q - cx0;
-        ++row_e;
-        row_sx += dx;
-        row_sxx += dx * dx;
-        sxy += dx * dy;
-        std::size_t cluster = 0;
-        for (int i = 1; i < n; ++i) {
-          if (d_ti[i][q] < d_ti[cluster][q]) {
-            cluster = static_cast<std::size_t>(i);
+        } else {
+          // Target pixel: r(u) = d_N / (d_N + d_T), eq. (9).
+          r_sum += static_cast<double>(d_n[q]) / (static_cast<double>(d_n[q]) + d_t[q]);
+          ++row_e;
+          row_sx += dx;
+          row_sxx += dx * dx;
+          sxy += dx * dy;
+          int cluster = 0;
+          for (int i = 1; i < n; ++i) {
+            cluster = d_ti[i][q] < d_ti[cluster][q] ? i : cluster;
           }
+          label = cluster;
         }
-        ++cluster_count[cluster];
-        Eigen::Matrix<double, 5, 1>& cs = cluster_sum[cluster];
-        cs[0] += raw[0][q];
-        cs[1] += raw[1][q];
-        cs[2] += raw[2][q];
-        cs[3] += dx;
-        cs[4] += dy;
+        if (label != run.label) {
+          flush();
+          run.label = label;
+        }
+        ++run.count;
+        run.sum[0] += raw[0][q];
+        run.sum[1] += raw[1][q];
+        run.sum[2] += raw[2][q];
+        run.sum[3] += dx;
+        run.sum[4] += dy;
       }
     }
+    flush();
     c_pixels += xe - xb + 1;
     e += row_e;
     sx += row_sx;
