@@ -1,5 +1,5 @@
 // The fused vision front end of Zhao et al. III-B steps (1)-(3) on one raw 8-bit Bayer frame:
-// colour per 2 x 2 Bayer cell, hue-based extraction (eq. 8), moments and centroid (eq. 9-11)
+// the bilinear demosaic of every pixel, hue-based extraction (eq. 8), moments and centroid (eq. 9-11)
 // and borderline count (eq. 12) in one pass over the frame, with no full-size intermediate
 // image. This plays the role of the paper's FPGA stage (2000 frames/s per board).
 #pragma once
