@@ -45,7 +45,8 @@ class HueDecisionTable {
 
   /// Least max(r, g, b) that passes V > thetaV (256: none).
   int value_level() const noexcept { return v_min_; }
-  /// Least chroma max - min that passes S > thetaS at max(r, g, b) = mx in [0, 255] (256: none).
+  /// Least chroma max - min that passes S > thetaS at max(r, g, b) = mx in [0, 255] (mx + 1:
+  /// none, the chroma cannot exceed mx).
   int chroma_min(int mx) const noexcept { return d_min_[static_cast<std::size_t>(mx)]; }
 
   /// accepts() on n colours given as three channel arrays; out[i] = 0 or 1 (branch-free loop).
