@@ -194,7 +194,25 @@ TEST(StereoTrackerBlock, OneStepForOutputAndUpdateEqualsTheTwoCalls) {
           EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << block.output_ports()[o].name << "[" << k << "]";
         }
       }
-      EXPECT_EQ(next1, next2);
+      // The state's meaningful part: the flag, and per camera the counts, the ellipse, the
+      // last frame's outputs and the valid centres (a KMeansTrackerState leaves its unused
+      // entries uninitialised, so those are not compared).
+      EXPECT_EQ(next1[0], next2[0]);
+      constexpr int n = KMeansTrackerState::kPackedSize;
+      for (int cam = 0; cam < 2; ++cam) {
+        const auto a = KMeansTrackerState::unpack(next1.segment(1 + cam * n, n));
+        const auto b = KMeansTrackerState::unpack(next2.segment(1 + cam * n, n));
+        EXPECT_EQ(a.n_target, b.n_target);
+        EXPECT_EQ(a.m_non_target, b.m_non_target);
+        EXPECT_EQ(a.ellipse.centre, b.ellipse.centre);
+        EXPECT_EQ(a.ellipse.covariance, b.ellipse.covariance);
+        EXPECT_EQ(a.target_pixels, b.target_pixels);
+        EXPECT_EQ(a.reliability, b.reliability);
+        for (int i = 0; i < a.n_target; ++i) EXPECT_EQ(a.target[static_cast<size_t>(i)], b.target[static_cast<size_t>(i)]);
+        for (int j = 0; j < a.m_non_target; ++j) {
+          EXPECT_EQ(a.non_target[static_cast<size_t>(j)], b.non_target[static_cast<size_t>(j)]);
+        }
+      }
       x.xd = next1;
     }
   }
