@@ -2,7 +2,6 @@
 #include "estimation/kmeans/kmeans_state.hpp"
 
 #include <cmath>
-#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -24,24 +23,20 @@ void KMeansTrackerState::pack(Eigen::Ref<Eigen::VectorXd> out) const {
   out[7] = target_pixels;
   out[8] = ellipse_pixels;
   out[9] = reliability;
-  // Only the valid entries carry values; the others are written as zeros. (Eigen leaves a
-  // default-constructed Feature uninitialised, so copying them would put indeterminate bits into
-  // the block's discrete state and make two runs' states differ where nothing is tracked.)
-  const auto write = [&](const auto& features, int valid, int& k) {
-    for (int i = 0; i < static_cast<int>(features.size()); ++i) {
-      if (i < valid) {
-        out.segment<5>(k) = features[static_cast<std::size_t>(i)];
-      } else {
-        out.segment<5>(k).setZero();
-      }
-      k += 5;
-    }
-  };
   int k = 10;
-  write(target, n_target, k);
-  write(non_target, m_non_target, k);
+  for (const Feature& f : target) {
+    out.segment<5>(k) = f;
+    k += 5;
+  }
+  for (const Feature& f : non_target) {
+    out.segment<5>(k) = f;
+    k += 5;
+  }
   out[k++] = m_interior;
-  write(interior, m_interior, k);
+  for (const Feature& f : interior) {
+    out.segment<5>(k) = f;
+    k += 5;
+  }
 }
 
 Eigen::VectorXd KMeansTrackerState::pack() const {
