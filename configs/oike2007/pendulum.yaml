@@ -48,8 +48,8 @@ focus:
   initial_position: 0.8130  # in focus at 4 m: p = (1/0.8 - 1/4) / (1/0.8 - 1/50)
 
 pid:
-  pan: {kp: 0.9, ki: 0.3, kd: 0.05}
-  tilt: {kp: 0.9, ki: 0.3, kd: 0.05}
+  pan: {kp: 1.0, ki: 0.29, kd: 0.5}   # docs/oike2007.md, "PID gains: the design"
+  tilt: {kp: 1.0, ki: 0.29, kd: 0.5}
 
 tracker:
   non_target_centres: 16          # m, contour samples (eq. 2)

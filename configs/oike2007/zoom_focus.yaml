@@ -46,8 +46,8 @@ focus:
   initial_position: 0.9146  # defocused in the first frame: in focus at 8 m, the ball is at 2 m
 
 pid:
-  pan: {kp: 0.9, ki: 0.3, kd: 0.05}
-  tilt: {kp: 0.9, ki: 0.3, kd: 0.05}
+  pan: {kp: 1.0, ki: 0.29, kd: 0.5}   # docs/oike2007.md, "PID gains: the design"
+  tilt: {kp: 1.0, ki: 0.29, kd: 0.5}
 
 tracker:
   non_target_centres: 16

@@ -1,6 +1,7 @@
-// Constant and step sources; see sources.hpp.
+// Constant, step and clock sources; see sources.hpp.
 #include "model/primitives/sources.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace saccade::model {
@@ -25,6 +26,16 @@ StepSource::StepSource(Eigen::VectorXd initial, Eigen::VectorXd final_value, dou
 void StepSource::output(double t, const BlockState&, const InputPorts&, OutputPorts& y) const {
   // The 1e-12 s guard makes an instant that equals step_time up to rounding count as stepped.
   y[0] = t + 1e-12 >= step_time_ ? final_ : initial_;
+}
+
+ClockSource::ClockSource(double offset, Period period) : offset_(offset), period_(period) {
+  if (!std::isfinite(offset_)) throw std::invalid_argument("ClockSource: offset must be finite");
+  if (!(period_.T > 0.0)) throw std::invalid_argument("ClockSource: period must be > 0");
+  declare_output(PortSpec::vector("y", 1, "s"));
+}
+
+void ClockSource::output(double t, const BlockState&, const InputPorts&, OutputPorts& y) const {
+  y[0] = Eigen::VectorXd::Constant(1, t + offset_);
 }
 
 }  // namespace saccade::model

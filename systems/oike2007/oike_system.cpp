@@ -7,9 +7,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "estimation/exposure_state.hpp"
 #include "model/config/input_limits.hpp"
 #include "model/diagram_builder.hpp"
 #include "model/optics/camera_head.hpp"
+#include "model/primitives/sources.hpp"
 #include "model/scene/camera_render_block.hpp"
 #include "model/scene/render_settings_config.hpp"
 
@@ -320,6 +322,17 @@ void add_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& c, int i,
   model::plants::PtuVelocityUnitParams ptu = c.ptu;
   ptu.initial_angles = initial_angles;
   model::plants::add_ptu_velocity_unit(b, "ptu_" + s, ptu);
+  // v_cam of eq. (14): the unit's mean rate between the exposures of the last two frames, as the
+  // hardware boundary measures it (estimation/exposure_state.hpp, systems/runs/oike2007_run.cpp),
+  // so that v_obj = v_Robj + v_cam is the target's rate over the very interval of eq. (15)'s
+  // v_Robj. The exposure's instant is its middle, t_k - e/2: the blurred blob's centroid, which
+  // the tracker measures, is the target seen from the angles q(t_k) - q'(t_k) e/2 (the
+  // renderer's pose extrapolation over [t_k - e, t_k]). docs/oike2007.md, "PID gains".
+  const model::Period frame{1.0 / c.frame_rate, 0.0};
+  b.add<model::ClockSource>("clock_" + s, 0.0, frame);
+  b.add<model::ClockSource>("exposure_time_" + s, -0.5 * c.camera.exposure, frame);
+  b.add<estimation::ExposureAngles>("exposure_angles_" + s);
+  b.add<estimation::ExposureRate>("exposure_rate_" + s, 1.0 / c.frame_rate);
   b.add<model::plants::ZoomLens>("zoom_" + s, c.zoom);
   b.add<model::plants::FocusMechanism>("focus_" + s, c.focus);
 }
@@ -329,7 +342,14 @@ void connect_oike_plants(model::DiagramBuilder& b, const OikeControllerPorts& ct
   const auto& p = ctl.cameras[static_cast<size_t>(i)];
   for (const auto& to : p.angles) b.connect("ptu_" + s + ".angles", to);
   for (const auto& to : p.focal_length) b.connect("zoom_" + s + ".focal_length", to);
-  for (const auto& to : p.rates) b.connect("ptu_" + s + ".rates", to);
+  b.connect("ptu_" + s + ".angles", "exposure_angles_" + s + ".angle");
+  b.connect("ptu_" + s + ".rates", "exposure_angles_" + s + ".rate");
+  b.connect("clock_" + s + ".y", "exposure_angles_" + s + ".now");
+  b.connect("exposure_time_" + s + ".y", "exposure_angles_" + s + ".stamp");
+  b.connect("exposure_angles_" + s + ".angles", "exposure_rate_" + s + ".angles");
+  b.connect("exposure_time_" + s + ".y", "exposure_rate_" + s + ".stamp");
+  b.connect("ptu_" + s + ".rates", "exposure_rate_" + s + ".rate");
+  for (const auto& to : p.rates) b.connect("exposure_rate_" + s + ".v_cam", to);
   b.connect(p.rate_command, "ptu_" + s + "_delay.u");
   b.connect(p.focal_length_command, "zoom_" + s + ".focal_length_command");
   b.connect(p.focus_command, "focus_" + s + ".focus_command");

@@ -160,12 +160,15 @@ struct OikeControllerPorts {
 
 /// The simulation boundary's plants of camera i (0 left, 1 right) without its renderer: the PTU
 /// unit "ptu_<side>" (+ "ptu_<side>_delay", starting at `initial_angles` [rad]), "zoom_<side>"
-/// and "focus_<side>". build_oike_diagram adds the render blocks around them; `saccade verify`
+/// and "focus_<side>", and the unit's mean rate between exposures, eq. (14)'s v_cam
+/// ("exposure_rate_<side>" fed by "exposure_angles_<side>", "clock_<side>" and
+/// "exposure_time_<side>" = t_k - exposure / 2, as the hardware boundary measures it,
+/// estimation/exposure_state.hpp). build_oike_diagram adds the render blocks around them; `saccade verify`
 /// a geometric measurement (oike_verification.hpp).
 void add_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& config, int i,
                      const Eigen::Vector2d& initial_angles);
 /// Wires camera i's plants (add_oike_plants) to the controller's ports `ctl`: PTU angles and
-/// rates to the controller, its rate, zoom and focus commands to the plants.
+/// the mean rate between exposures to the controller, its rate, zoom and focus commands to the plants.
 void connect_oike_plants(model::DiagramBuilder& b, const OikeControllerPorts& ctl, int i);
 
 /// The assembled diagram for one run.

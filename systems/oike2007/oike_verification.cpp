@@ -5,7 +5,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "model/config/input_limits.hpp"
 #include "model/optics/pan_tilt_kinematics.hpp"
@@ -29,20 +32,62 @@ constexpr int kSettleFrames = 10;
 /// The signal compared in the step comparison: the left unit's pan angle.
 constexpr const char* kComparedOutput = "ptu_left.angles[0]";
 
+/// The names a Monte Carlo sample may set: the PTU plant's fields (model/plants/ptu_velocity_unit.hpp).
+constexpr const char* kServoTimeConstant = "servo_time_constant";
+constexpr const char* kLatency = "latency";
+
+/// Margin metrics whose worst case over the operating points is the smallest value.
+bool worst_is_smallest(const std::string& metric) {
+  return metric == "gain_margin" || metric == "gain_margin_db" || metric == "phase_margin_deg" ||
+         metric == "delay_margin_s" || metric == "stability_margin" || metric == "stable";
+}
+
+/// One operating point: the target at rest at `target`, the units aimed at it, the system of
+/// `system_file` (the experiment it belongs to).
+struct OperatingPoint {
+  std::string name;
+  std::string system_file;
+  OikeSystemConfig system;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+};
+
 class OikeVerification final : public v::VerifySystem {
  public:
   explicit OikeVerification(const ConfigNode& root) {
     const model::config::ConfigDocument doc = load_system_config(root);
-    system_file_ = root.resolve_path(root.get<std::string>("system_config"));
-    system_ = OikeSystemConfig::from_yaml(doc.root());
+    const std::string default_file = root.resolve_path(root.get<std::string>("system_config"));
+    const OikeSystemConfig default_system = OikeSystemConfig::from_yaml(doc.root());
+    const std::optional<ConfigNode> pid = root.optional_child("pid");
 
-    const ConfigNode op = root.child("operating_point");
-    const auto p = op.get_numbers("target_position_m", 3);
-    target_ = Eigen::Vector3d(p[0], p[1], p[2]);
-    if (!target_.allFinite()) op.fail("target_position_m", "must be finite");
-    for (int i = 0; i < 2; ++i)
-      if (!((target_ - system_.centre(i)).z() > 0.0))
-        op.fail("target_position_m", fmt::format("must be in front of both units (z > {:g} m)", system_.centre(i).z()));
+    const std::vector<ConfigNode> points = root.children("operating_points");
+    if (points.empty()) root.fail("operating_points", "must list at least one operating point");
+    for (const ConfigNode& op : points) {
+      OperatingPoint point;
+      point.name = op.get<std::string>("name");
+      if (point.name.empty() || point.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+        op.fail("name", "must be a non-empty name of a-z, 0-9 and _ (it prefixes the point's metrics)");
+      for (const OperatingPoint& other : points_)
+        if (other.name == point.name) op.fail("name", fmt::format("'{}' is given twice", point.name));
+      if (op.has("system_config")) {
+        const model::config::ConfigDocument own = load_system_config(op);
+        point.system_file = op.resolve_path(op.get<std::string>("system_config"));
+        point.system = OikeSystemConfig::from_yaml(own.root());
+      } else {
+        point.system_file = default_file;
+        point.system = default_system;
+      }
+      if (pid) override_gains(*pid, point.system);
+      const auto p = op.get_numbers("target_position_m", 3);
+      point.target = Eigen::Vector3d(p[0], p[1], p[2]);
+      if (!point.target.allFinite()) op.fail("target_position_m", "must be finite");
+      for (int i = 0; i < 2; ++i)
+        if (!((point.target - point.system.centre(i)).z() > 0.0))
+          op.fail("target_position_m",
+                  fmt::format("must be in front of both units (z > {:g} m)", point.system.centre(i).z()));
+      if (std::abs(point.system.frame_rate - default_system.frame_rate) > 1e-12)
+        op.fail("system_config", "must have the frame rate of the top-level system_config");
+      points_.push_back(std::move(point));
+    }
     loop_break_ = root.get_or<std::string>("loop_break", "ptu_left_delay.u[0]");
     const ConfigNode cmp = root.child("step_comparison");
     offset_ = cmp.get<double>("target_offset_m");
@@ -52,47 +97,71 @@ class OikeVerification final : public v::VerifySystem {
     (void)model::config::checked_samples(cmp, "duration_s", duration_, frame_period(), model::config::kMaxRecordSamples,
                                          "frames");
     try {
-      (void)v::source_of_input(*build(Eigen::Vector3d::Zero(), false).diagram, loop_break_);
+      (void)v::source_of_input(*build(points_.front(), Eigen::Vector3d::Zero(), false).diagram, loop_break_);
     } catch (const std::invalid_argument& e) {
       root.fail("loop_break", e.what());
     }
   }
 
   [[nodiscard]] std::string kind() const override { return "oike2007"; }
-  [[nodiscard]] std::vector<std::string> parameter_names() const override { return {}; }
+  [[nodiscard]] std::vector<std::string> parameter_names() const override { return {kLatency, kServoTimeConstant}; }
 
   [[nodiscard]] v::VerifyOutcome evaluate(const v::ParameterSample& parameters) const override {
-    if (!parameters.empty()) throw std::invalid_argument("the oike2007 system has no Monte Carlo parameters");
     const double T = frame_period();
-    Built op = build(Eigen::Vector3d::Zero(), true);
-    const std::string source = v::source_of_input(*op.diagram, loop_break_);
-    const v::LinearisedDiagram broken = v::linearise_diagram(
-        *op.diagram, op.ctx, op.t, {{{v::LinearInput::Kind::kReplaceInput, loop_break_}}, {source}});
-    const v::LoopTransfer loop = v::broken_loop_transfer(broken);
+    std::vector<OperatingPoint> points = points_;
+    for (OperatingPoint& p : points) p.system.ptu = with_ptu_parameters(p.system.ptu, parameters);
+
+    // The margins at every operating point; the report's loop is the one with the smallest gain margin.
+    struct PointLoop {
+      v::LoopTransfer loop;
+      v::LoopAnalysis analysis;
+      v::LinearisedDiagram broken;
+    };
+    std::vector<PointLoop> loops;
+    size_t worst = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      Built op = build(points[i], Eigen::Vector3d::Zero(), true);
+      const std::string source = v::source_of_input(*op.diagram, loop_break_);
+      v::LinearisedDiagram broken = v::linearise_diagram(
+          *op.diagram, op.ctx, op.t, {{{v::LinearInput::Kind::kReplaceInput, loop_break_}}, {source}});
+      v::LoopTransfer loop = v::broken_loop_transfer(broken);
+      v::LoopAnalysis analysis = v::analyse_loop(loop);
+      if (loops.empty() || analysis.margins.gain_margin_db < loops[worst].analysis.margins.gain_margin_db) worst = i;
+      loops.push_back({std::move(loop), std::move(analysis), std::move(broken)});
+    }
+
+    v::VerifyOutcome out{loops[worst].loop, loops[worst].analysis, "", {}, {}, {}, {}, {}, {}, {}};
+    out.metrics = v::margin_metrics(out.analysis);
+    for (size_t i = 0; i < points.size(); ++i) {
+      for (const auto& [metric, value] : v::margin_metrics(loops[i].analysis)) {
+        out.metrics[points[i].name + "." + metric] = value;
+        if (worst_is_smallest(metric) && !(out.metrics[metric] <= value)) out.metrics[metric] = value;
+      }
+    }
+
+    // The step at the first operating point: the target moves by offset_ along x; the left
+    // unit's pan should follow by the angle that re-aims it (model::optics::aim_at).
+    const OperatingPoint& first = points.front();
+    Built op = build(first, Eigen::Vector3d::Zero(), true);
     const v::LinearisedDiagram target = v::linearise_diagram(
         *op.diagram, op.ctx, op.t, {{{v::LinearInput::Kind::kAddToOutput, "target.y[0]"}}, {kComparedOutput}});
-
-    v::VerifyOutcome out{loop, v::analyse_loop(loop), "", {}, {}, {}, {}, {}, {}, {}};
-    out.metrics = v::margin_metrics(out.analysis);
-
-    // The step: the target moves by offset_ along x; the left unit's pan should follow by the
-    // angle that re-aims it (model::optics::aim_at).
     const Eigen::Vector3d step(offset_, 0.0, 0.0);
-    const double pan0 = model::optics::aim_at(system_.centre(0), target_)[0];
-    const double amplitude = model::optics::aim_at(system_.centre(0), target_ + step)[0] - pan0;
-    out.step_label = fmt::format("left pan angle [rad] for a {:g} m lateral step of the target at {:g} m ({:.4g} rad)",
-                                 offset_, target_.z(), amplitude);
+    const double pan0 = model::optics::aim_at(first.system.centre(0), first.target)[0];
+    const double amplitude = model::optics::aim_at(first.system.centre(0), first.target + step)[0] - pan0;
+    out.step_label = fmt::format(
+        "left pan angle [rad] for a {:g} m lateral step of the target at operating point {} ({:g} m ahead; {:.4g} rad)",
+        offset_, first.name, first.target.z(), amplitude);
     const int samples = static_cast<int>(std::floor(duration_ / T + 1e-9)) + 1;
     const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(samples, 0.0, (samples - 1) * T);
     const Eigen::VectorXd lin = v::linear_step_samples(target.model, offset_, samples);
-    const Eigen::VectorXd sim = simulate(step, samples).array() - pan0;
+    const Eigen::VectorXd sim = simulate(first, step, samples).array() - pan0;
     v::StepInfoOptions info;
     info.y_init = pan0;
     info.reference = pan0 + amplitude;
     out.linear_step = v::TimeResponse{t, (pan0 + lin.array()).matrix()};
     out.nonlinear_step = v::TimeResponse{t, (pan0 + sim.array()).matrix()};
     const double dc = v::remove_unused_states(target.model).dc_gain()(0, 0);
-    if (out.analysis.stable && std::isfinite(dc)) {
+    if (loops.front().analysis.stable && std::isfinite(dc)) {
       out.linear_step_info = v::step_info(t, out.linear_step->y, pan0 + offset_ * dc, info);
       v::add_step_metrics(out.metrics, *out.linear_step_info, "linear_");
     }
@@ -101,36 +170,54 @@ class OikeVerification final : public v::VerifySystem {
     out.step_comparison = v::compare_steps(lin, sim, amplitude, T, std::string(kComparedOutput) + " [rad]");
     out.metrics["step_comparison_error_fraction"] = out.step_comparison->max_abs_error_fraction;
 
-    const controllers::OikePidParams& pid = system_.pan_pid;
+    const OikeSystemConfig& sys = first.system;
+    const controllers::OikePidParams& pid = sys.pan_pid;
     out.notes = {
         fmt::format("System: Oike et al.'s controller and plants as systems/oike2007/oike_system.cpp wires them "
                     "(add_oike_controller, add_oike_plants) for {}: pixel -> angle, PID eq. (14)-(18) at {:g} Hz "
                     "(K_p = {:g}, K_i = {:g}, K_d = {:g}), lost-target rule, PTU command delay {:g} s as a {}-slot "
                     "delay line at {:g} s, velocity servo tau = {:g} s, zoom and focus.",
-                    system_file_, system_.frame_rate, pid.kp, pid.ki, pid.kd, system_.ptu.latency,
-                    system_.ptu.delay_slots(), system_.ptu.delay_step, system_.ptu.servo_time_constant),
+                    first.system_file, sys.frame_rate, pid.kp, pid.ki, pid.kd, sys.ptu.latency, sys.ptu.delay_slots(),
+                    sys.ptu.delay_step, sys.ptu.servo_time_constant),
         fmt::format("Measurement: the render blocks and the K-means tracker replaced by the ideal stereo measurement "
                     "(geometric_stereo_measurement.hpp): the target centre's projection averaged over the {:g} s "
                     "exposure with the renderer's pose extrapolation, through the same camera model; images and "
                     "K-means clustering cannot be linearised (non-smooth: pixel quantisation, cluster reassignment).",
-                    system_.camera.exposure),
-        fmt::format("Operating point: target at rest at ({:g}, {:g}, {:g}) m, both units aimed at it (left pan {:.4g} "
-                    "rad), after {} frames at rest; linearised block by block (verification/diagram_linearization.hpp): "
-                    "base step {:g} s (the delay line), lifted to the frame period {:g} s ({} steps), the delay line and "
-                    "the frame sample-and-hold exact (z^-k, no Pade approximant); {} states before reduction.",
-                    target_.x(), target_.y(), target_.z(), pan0, kSettleFrames, broken.base_step, broken.model.dt(),
-                    broken.steps_per_period, broken.model.num_states()),
-        fmt::format("Loop broken at {} (its source {}): L = -{} / {}, negative unity feedback.", loop_break_, source,
-                    source, loop_break_),
-        fmt::format("Non-smooth blocks, linearised at the operating point: the PTU servo's speed and acceleration "
-                    "clamps (+-{:g} rad/s, +-{:g} rad/s^2), the lost-target rule (tracking: passes the command), the "
-                    "lenses' rate limits; all inactive at rest. The small step stays inside them if "
-                    "K_i / T x the pan step is below the acceleration bound (here {:.3g} rad/s^2 at the first frame "
-                    "after the command delay).",
-                    system_.ptu.max_speed, system_.ptu.max_acceleration,
-                    std::abs((pid.kp + pid.ki + pid.kd) * amplitude / T) / system_.ptu.servo_time_constant),
+                    sys.camera.exposure)};
+    for (size_t i = 0; i < points.size(); ++i) {
+      const OperatingPoint& p = points[i];
+      const v::LoopAnalysis& a = loops[i].analysis;
+      out.notes.push_back(fmt::format(
+          "Operating point {}{} ({}): target at rest at ({:g}, {:g}, {:g}) m, both units aimed at it (left pan {:.4g} "
+          "rad, tilt {:.4g} rad), after {} frames at rest; K_p = {:g}, K_i = {:g}, K_d = {:g}: gain margin {:.4g} dB "
+          "at {:.4g} rad/s, phase margin {:.4g} deg at {:.4g} rad/s, closed loop {}.",
+          p.name, i == worst ? " (smallest gain margin: the loop of the plots)" : "", p.system_file, p.target.x(),
+          p.target.y(), p.target.z(), model::optics::aim_at(p.system.centre(0), p.target)[0],
+          model::optics::aim_at(p.system.centre(0), p.target)[1], kSettleFrames, p.system.pan_pid.kp,
+          p.system.pan_pid.ki, p.system.pan_pid.kd, a.margins.gain_margin_db, a.margins.phase_crossover_frequency,
+          a.margins.phase_margin_deg, a.margins.gain_crossover_frequency, a.stable ? "stable" : "UNSTABLE"));
+    }
+    const v::LinearisedDiagram& broken = loops[worst].broken;
+    out.notes.push_back(fmt::format(
+        "Linearised block by block (verification/diagram_linearization.hpp): base step {:g} s (the delay line), lifted "
+        "to the frame period {:g} s ({} steps), the delay line and the frame sample-and-hold exact (z^-k, no Pade "
+        "approximant); {} states before reduction. Metrics without a prefix are the worst over the operating points "
+        "(smallest margins; crossover frequencies of the point with the smallest gain margin), NAME.metric the "
+        "point's; step metrics are of the first point.",
+        broken.base_step, broken.model.dt(), broken.steps_per_period, broken.model.num_states()));
+    const std::string source = v::source_of_input(*build(first, Eigen::Vector3d::Zero(), false).diagram, loop_break_);
+    out.notes.push_back(fmt::format("Loop broken at {} (its source {}): L = -{} / {}, negative unity feedback.",
+                                    loop_break_, source, source, loop_break_));
+    out.notes.push_back(fmt::format(
+        "Non-smooth blocks, linearised at the operating point: the PTU servo's speed and acceleration clamps "
+        "(+-{:g} rad/s, +-{:g} rad/s^2), the lost-target rule (tracking: passes the command), the lenses' rate "
+        "limits; all inactive at rest. The small step stays inside them if K_i / T x the pan step is below the "
+        "acceleration bound (here {:.3g} rad/s^2 at the first frame after the command delay).",
+        sys.ptu.max_speed, sys.ptu.max_acceleration,
+        std::abs((pid.kp + pid.ki + pid.kd) * amplitude / T) / sys.ptu.servo_time_constant));
+    out.notes.push_back(
         "Step metrics without prefix: the nonlinear simulation of the same diagram (steady state = last sample); "
-        "prefix linear_: the linear model (steady state = dc gain)."};
+        "prefix linear_: the linear model (steady state = dc gain).");
     for (std::string& n : v::linearisation_notes(broken)) out.notes.push_back(std::move(n));
     return out;
   }
@@ -142,19 +229,59 @@ class OikeVerification final : public v::VerifySystem {
     double t;
   };
 
-  [[nodiscard]] double frame_period() const { return 1.0 / system_.frame_rate; }
+  [[nodiscard]] double frame_period() const { return 1.0 / points_.front().system.frame_rate; }
 
-  /// The diagram with the target at target_, stepping by `step` after kSettleFrames; with
-  /// `settle` the context at the instant kSettleFrames (the operating point), else the initial one.
-  [[nodiscard]] Built build(const Eigen::Vector3d& step, bool settle) const {
+  /// The verify config's `pid: {pan: {kp, ki, kd}, tilt: {...}}` in place of the system config's
+  /// gains (each axis optional), to verify other gains on the same system.
+  static void override_gains(const ConfigNode& pid, OikeSystemConfig& system) {
+    if (const auto pan = pid.optional_child("pan")) {
+      system.pan_pid = controllers::OikePidParams::from_yaml(*pan, system.pan_pid.period, system.pan_pid.offset);
+      system.pan_pid.axis = 0;
+    }
+    if (const auto tilt = pid.optional_child("tilt")) {
+      system.tilt_pid = controllers::OikePidParams::from_yaml(*tilt, system.tilt_pid.period, system.tilt_pid.offset);
+      system.tilt_pid.axis = 1;
+    }
+  }
+
+  /// The PTU with a Monte Carlo sample's servo_time_constant and latency. The latency is
+  /// rounded to a whole number of the delay line's slots (delay_step, 1/300 s in the configs):
+  /// the line is exact only on a grid that holds every frame instant, and a finer grid makes
+  /// each linearisation about (slots)^3 dearer (T/20: 9 times, measured). @throws std::invalid_argument
+  static model::plants::PtuVelocityUnitParams with_ptu_parameters(model::plants::PtuVelocityUnitParams ptu,
+                                                                   const v::ParameterSample& sample) {
+    for (const auto& [name, value] : sample) {
+      if (name == kServoTimeConstant) {
+        ptu.servo_time_constant = value;
+      } else if (name == kLatency) {
+        if (!(std::isfinite(value) && value >= 0.0))
+          throw std::invalid_argument(fmt::format("latency must be >= 0, got {:g}", value));
+        ptu.latency = std::round(value / ptu.delay_step) * ptu.delay_step;
+      } else {
+        throw std::invalid_argument(
+            fmt::format("the oike2007 system has no Monte Carlo parameter '{}' (it has {}, {})", name, kLatency,
+                        kServoTimeConstant));
+      }
+    }
+    ptu.validate();
+    return ptu;
+  }
+
+  /// The diagram with the target at the point's position, stepping by `step` after
+  /// kSettleFrames; with `settle` the context at the instant kSettleFrames (the operating
+  /// point), else the initial one.
+  [[nodiscard]] Built build(const OperatingPoint& point, const Eigen::Vector3d& step, bool settle) const {
+    const OikeSystemConfig& system = point.system;
     const double T = frame_period();
     const estimation::kmeans::StereoTrackerParams tp =
-        oike_tracker_params(system_, estimation::kmeans::CouplingMethod::kRelativeReliability);
+        oike_tracker_params(system, estimation::kmeans::CouplingMethod::kRelativeReliability);
     model::DiagramBuilder b;
-    b.add<model::StepSource>("target", target_, target_ + step, (kSettleFrames - 0.5) * T, model::Period{T, 0.0}, "m");
-    for (int i = 0; i < 2; ++i) add_oike_plants(b, system_, i, model::optics::aim_at(system_.centre(i), target_));
+    b.add<model::StepSource>("target", point.target, point.target + step, (kSettleFrames - 0.5) * T,
+                             model::Period{T, 0.0}, "m");
+    for (int i = 0; i < 2; ++i) add_oike_plants(b, system, i, model::optics::aim_at(system.centre(i), point.target));
     const OikeControllerPorts ctl = add_oike_controller(
-        b, system_, tp, std::make_shared<const GeometricStereoMeasurement>(tp.cameras, tp.period, tp.offset, system_.camera.exposure));
+        b, system, tp,
+        std::make_shared<const GeometricStereoMeasurement>(tp.cameras, tp.period, tp.offset, system.camera.exposure));
     for (int i = 0; i < 2; ++i) {
       const std::string s = i == 0 ? "left" : "right";
       connect_oike_plants(b, ctl, i);
@@ -163,7 +290,7 @@ class OikeVerification final : public v::VerifySystem {
     b.connect("target.y", "tracker.target");
     const auto diagram = b.build();
     if (!settle) return {diagram, diagram->create_context(), 0.0};
-    model::Simulator sim(diagram, system_.simulator);
+    model::Simulator sim(diagram, system.simulator);
     const double t = kSettleFrames * T;
     sim.advance_to(t);  // the instant at t itself is not processed yet
     model::DiagramContext ctx = diagram->create_context();
@@ -172,10 +299,10 @@ class OikeVerification final : public v::VerifySystem {
   }
 
   /// The compared output at the frames from the step instant on.
-  [[nodiscard]] Eigen::VectorXd simulate(const Eigen::Vector3d& step, int samples) const {
+  [[nodiscard]] Eigen::VectorXd simulate(const OperatingPoint& point, const Eigen::Vector3d& step, int samples) const {
     const double T = frame_period(), t0 = kSettleFrames * T;
-    const Built built = build(step, false);
-    model::Simulator sim(built.diagram, system_.simulator);
+    const Built built = build(point, step, false);
+    model::Simulator sim(built.diagram, point.system.simulator);
     model::Recorder rec(sim, model::Period{T, t0}, {"ptu_left.angles"});
     sim.advance_to(t0 + (samples - 1) * T + 0.5 * T);
     const auto& y = rec.column(kComparedOutput);
@@ -184,9 +311,8 @@ class OikeVerification final : public v::VerifySystem {
     return Eigen::Map<const Eigen::VectorXd>(y.data(), samples);
   }
 
-  OikeSystemConfig system_;
-  std::string system_file_, loop_break_;
-  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  std::vector<OperatingPoint> points_;
+  std::string loop_break_;
   double offset_ = 0.0, duration_ = 0.0;
 };
 

@@ -10,15 +10,24 @@
 //   system: oike2007
 //   system_config: PATH              the Oike system config analysed (e.g. ../oike2007/pendulum.yaml:
 //                                    frame rate, camera, ptu, zoom, focus, pid, lost_target, ...)
-//   operating_point:
-//     target_position_m: [x, y, z]   the target at rest in W (x right, y down, z forward, origin
+//   operating_points:                where the loop is linearised (one or more); the margins of
+//                                    each are NAME.gain_margin_db, NAME.phase_margin_deg, ...; the
+//                                    unprefixed margin metrics are the worst over the points
+//     - name: NAME                   a-z, 0-9, _
+//       target_position_m: [x, y, z] the target at rest in W (x right, y down, z forward, origin
 //                                    midway between the units); each unit aimed at it
+//       system_config: PATH          optional: this point's system (e.g. ../oike2007/head.yaml)
+//   pid:                             optional: {pan: {kp, ki, kd}, tilt: {...}} replacing every
+//                                    point's gains (other gains on the same system)
 //   loop_break: block.port[i]        the input cut for the margins (default ptu_left_delay.u[0]:
 //                                    the left unit's pan command into its PTU)
 //   step_comparison:
-//     target_offset_m: dx            a step of the target along x (lateral), the left unit's pan
-//                                    angle compared; amplitude = the pan step it asks for [rad]
-//     duration_s: D
+//     target_offset_m: dx            a step of the target along x (lateral) at the first point,
+//                                    the left unit's pan angle compared; amplitude = the pan
+//     duration_s: D                  step it asks for [rad]
+//   monte_carlo                      as for every verify config; parameters `servo_time_constant`
+//                                    and `latency` of the PTU (the latency rounded to whole slots
+//                                    of the config's delay line, ptu.delay_step)
 //   spec                             as for every verify config (margins, poles; step metrics
 //                                    of the step_comparison step: no prefix the simulation,
 //                                    linear_ the linear model)

@@ -1,7 +1,8 @@
 // Closed loop of Oike et al.'s head-tracking experiment (Sec. 6.2, configs/oike2007/head.yaml):
 // with the config's tracker settings, under Method 3, both cameras keep the walking head for all
 // 120 frames: the tracker's centre stays within half the head's true image half-width of the
-// true projection of the head's centre (simulation ground truth), in both cameras, every frame.
+// true projection of the head's centre (simulation ground truth), in both cameras, every frame,
+// and the true projection stays in the central third of both images in every frame (issue 14).
 // To keep the test short the images are 320 x 240 with twice the pixel pitch (the same field of
 // view and focal length, as in oike_closed_loop_test.cpp).
 #include <gtest/gtest.h>
@@ -38,6 +39,7 @@ TEST(OikeHeadClosedLoop, Method3KeepsTheHeadInBothCamerasFor120Frames) {
     }
   }
   RecordProperty("worst_error_over_half_width", std::to_string(worst));
+  EXPECT_EQ(central_third_fraction(config, run), 1.0);
   // The head really crosses the scene: the pan angle of the right camera turns by more than 0.6 rad.
   double lo = 1e9, hi = -1e9;
   for (const auto& q : run.angles) lo = std::min(lo, q[1][0]), hi = std::max(hi, q[1][0]);

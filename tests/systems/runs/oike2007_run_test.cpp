@@ -296,10 +296,10 @@ TEST(Oike2007Run, SimulatedAndHardwareDiagramsShareTheControllerWiring) {
     const model::Block& b = hw->block(hw->block_index(name));
     EXPECT_EQ(typeid(a), typeid(b)) << name;
   }
-  // Boundary sources: the PTU plants in simulation, the units' states on hardware.
-  EXPECT_EQ(sim->output_name(sim->source(sim->block_index("pid_left_pan"), 1).output), "ptu_left.rates");
-  // v_cam on hardware: the unit's mean rate between the frames' exposures (ExposureRate, fed
-  // by the exposure angles and the frame stamps), not its rate at the read.
+  // Boundary sources: the PTU plants in simulation, the units' states on hardware. v_cam on
+  // both: the unit's mean rate between the frames' exposures (ExposureRate, fed by the exposure
+  // angles and the frame stamps), not its rate at the read (docs/oike2007.md, "PID gains").
+  EXPECT_EQ(sim->output_name(sim->source(sim->block_index("pid_left_pan"), 1).output), "exposure_rate_left.v_cam");
   EXPECT_EQ(hw->output_name(hw->source(hw->block_index("pid_left_pan"), 1).output), "exposure_rate_left.v_cam");
   EXPECT_EQ(hw->exported_output(hw->exported_output_index("rate_command_right")), hw->output_locator("lost_target_right.command"));
 }
