@@ -81,6 +81,23 @@ TEST(SampleAndHold, TextbookSequenceAtTheSampleInstants) {
   EXPECT_EQ(sim.update_count(0), 11);
 }
 
+// A sampled clock is the instant plus its offset at each sample and holds between samples (a
+// Recorder at 0.01 s sees each 0.03 s sample three times).
+TEST(SampleAndHold, ClockSourceHoldsTheSampleInstantPlusItsOffset) {
+  DiagramBuilder b;
+  b.add<ClockSource>("clock", -0.005, Period{0.03, 0.0});
+  Simulator sim(b.build());
+  Recorder rec(sim, Period{0.01, 0.0}, {"clock.y"});
+  sim.advance_to(0.12 + 1e-9);
+  ASSERT_EQ(rec.times().size(), 13u);
+  for (size_t n = 0; n < rec.times().size(); ++n) {
+    const double last_sample = 0.03 * static_cast<double>(n / 3);
+    EXPECT_NEAR(rec.column("clock.y")[n], last_sample - 0.005, 1e-12) << "t = " << rec.times()[n];
+  }
+  EXPECT_THROW(ClockSource(std::nan(""), Period{0.03, 0.0}), std::invalid_argument);
+  EXPECT_THROW(ClockSource(0.0, Period{0.0, 0.0}), std::invalid_argument);
+}
+
 // 0.015 s does not divide 10 s: instants 0, 0.015, ..., 666 * 0.015 = 9.99 s, i.e. 667 of them.
 TEST(SampleAndHold, NonDividingPeriodRunsToTheEndWithoutStalling) {
   DiagramBuilder b;
