@@ -34,7 +34,8 @@ const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
 
 // Tolerances of the Oike comparison (1 s, method 3); see the file comment for their causes.
 constexpr double kOikeAngleTolerance = 0.015;  // rad, any unit angle at any frame (measured 6.7e-3)
-constexpr double kOikeCentreTolerance = 20.0;  // px, any tracker centre at any frame (measured 11.2)
+constexpr double kOikeCentreTolerance = 25.0;  // px, any tracker centre at any frame (measured 20.4 with the
+                                               // gains of issue 14, docs/oike2007.md; 11.2 with the previous ones)
 constexpr double kOikeTable1Tolerance = 0.5;   // deg, Table 1's average
 
 // configs/oike2007/pendulum.yaml rendered without motion blur and defocus (as the other run
