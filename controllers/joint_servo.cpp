@@ -43,12 +43,28 @@ void JointServoAxis::validate() const {
   if (!(std::isfinite(velocity_gain) && velocity_gain >= 0.0)) {
     throw std::invalid_argument(fmt::format("JointServoAxis.velocity_gain must be finite and >= 0 (got {})", velocity_gain));
   }
+  if (!(std::isfinite(feed_forward_gain) && feed_forward_gain >= 0.0)) {
+    throw std::invalid_argument(
+        fmt::format("JointServoAxis.feed_forward_gain must be finite and >= 0 (got {})", feed_forward_gain));
+  }
 }
 
-JointServoAxis JointServoAxis::from_yaml(const model::config::ConfigNode& node) {
+double feed_forward_gain_for(const model::plants::DcMotorParams& m, const JointServoAxis& axis) {
+  const double kn = m.torque_constant * m.gear_ratio;
+  return kn + m.resistance * m.viscous_friction / kn + axis.pid.kd;
+}
+
+JointServoAxis JointServoAxis::from_yaml(const model::config::ConfigNode& node, const model::plants::DcMotorParams* motor) {
   JointServoAxis a;
   if (const auto pid = node.optional_child("pid")) a.pid = PidParams::from_yaml(*pid, default_pid());
   a.velocity_gain = node.get_or("velocity_gain", a.velocity_gain);
+  if (node.has("feed_forward_gain") && !node.is_list("feed_forward_gain") &&
+      node.get_or<std::string>("feed_forward_gain", "") == "motor") {
+    if (!motor) node.fail("feed_forward_gain", "'motor' needs the plant (only a system with a motor model knows it)");
+    a.feed_forward_gain = feed_forward_gain_for(*motor, a);
+  } else {
+    a.feed_forward_gain = node.get_or("feed_forward_gain", a.feed_forward_gain);
+  }
   node.build([&] { a.validate(); });  // its own checks, reported against this node
   return a;
 }
@@ -74,6 +90,12 @@ JointServo::JointServo(std::vector<JointServoAxis> axes, double offset) : axes_(
   declare_input(model::PortSpec::vector("reference", n, "rad"));
   declare_input(model::PortSpec::vector("angle", n, "rad"));
   if (has_velocity_) declare_input(model::PortSpec::vector("velocity", n, "rad/s"));
+  bool feed_forward = false;
+  for (const JointServoAxis& a : axes_) feed_forward = feed_forward || a.feed_forward_gain > 0.0;
+  if (feed_forward) {
+    rate_port_ = has_velocity_ ? 3 : 2;
+    declare_input(model::PortSpec::vector("reference_rate", n, "rad/s"));
+  }
   declare_output(model::PortSpec::vector("voltage", n, "V"));
   declare_discrete_state(n * PidState::kSize);
 }
@@ -82,7 +104,11 @@ std::optional<model::Period> JointServo::period() const { return model::Period{a
 
 PidStep JointServo::step_axis(int j, const model::BlockState& x, const model::InputPorts& u) const {
   const JointServoAxis& a = axes_[static_cast<size_t>(j)];
-  const double additive = has_velocity_ ? -a.velocity_gain * u[kVelocity][j] : 0.0;
+  double additive = has_velocity_ ? -a.velocity_gain * u[kVelocity][j] : 0.0;
+  if (rate_port_ >= 0) {
+    const double rate = u[rate_port_][j];
+    if (std::isfinite(rate)) additive += a.feed_forward_gain * rate;  // NaN never reaches the motor
+  }
   const PidState s = PidState::read(x.xd.segment(j * PidState::kSize, PidState::kSize));
   return pid_step(a.pid, s, u[kReference][j], u[kAngle][j], additive);
 }

@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "model/optics/image_jacobian.hpp"
+#include "model/optics/switching_points.hpp"
 
 namespace saccade::controllers {
 
@@ -105,6 +107,10 @@ void WeightedCentroidParams::validate(int camera_count) const {
   if (!(std::isfinite(fallback_depth) && fallback_depth > 0.0)) fail(fmt::format("fallback_depth must be > 0 (got {})", fallback_depth));
   if (!(max_correction > 0.0)) fail(fmt::format("max_correction must be > 0 (got {})", max_correction));
   if (!initial_reference.allFinite()) fail("initial_reference must be finite");
+  if (weighting == CentroidWeighting::kSelected && static_cast<int>(switching_points.size()) != camera_count - 1) {
+    fail(fmt::format("switching_points must have {} values for weighting 'selected' (got {})", camera_count - 1,
+                     switching_points.size()));
+  }
 }
 
 WeightedCentroidController::WeightedCentroidController(model::optics::CameraHead head, WeightedCentroidParams params)
@@ -119,7 +125,9 @@ WeightedCentroidController::WeightedCentroidController(model::optics::CameraHead
   declare_input(model::PortSpec::vector("target", 3, "m"));
   declare_input(model::PortSpec::vector("target_valid", 1, "1"));
   declare_output(model::PortSpec::vector("reference", 2, "rad"));
+  declare_input(model::PortSpec::vector("target_velocity", 3, "m/s"));
   declare_output(model::PortSpec::vector("weights", head_.camera_count(), "1"));
+  declare_output(model::PortSpec::vector("reference_rate", 2, "rad/s"));
   declare_discrete_state(2);
 }
 
@@ -141,14 +149,34 @@ Eigen::Vector2d WeightedCentroidController::image_target(int number) const {
 
 Eigen::Vector2d WeightedCentroidController::reference(const model::InputPorts& u, const Eigen::Vector2d& held,
                                                       std::span<double> weights) const {
-  const int n = head_.camera_count();
-  for (double& wi : weights) wi = 0.0;
-  const Eigen::VectorXd& centroids = u[kCentroids];
   const bool have_target = u[kTargetValid][0] > 0.5 && u[kTarget].allFinite();
   const Eigen::Vector3d p_W = have_target ? Eigen::Vector3d(u[kTarget]) : Eigen::Vector3d::Zero();
   const bool predict = params_.use_prediction && have_target;
   const Eigen::Vector2d q_base = predict ? Eigen::Vector2d(u[kAngles]) : Eigen::Vector2d(u[kFrameAngles]);
+  const Eigen::VectorXd& centroids = u[kCentroids];
+  return solve(predict ? nullptr : &centroids, have_target, p_W, q_base, held, weights);
+}
 
+Eigen::Vector2d WeightedCentroidController::reference_rate(const model::InputPorts& u) const {
+  if (!params_.feed_forward) return Eigen::Vector2d::Zero();
+  const bool have_target = u[kTargetValid][0] > 0.5 && u[kTarget].allFinite() && u[kTargetVelocity].allFinite();
+  if (!have_target) return Eigen::Vector2d::Zero();
+  const Eigen::Vector3d p_W(u[kTarget]), v(u[kTargetVelocity]);
+  const Eigen::Vector2d q(u[kAngles]);
+  const double h = 0.5 * params_.period;
+  const Eigen::Vector2d nan = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Eigen::Vector2d ahead = solve(nullptr, true, p_W + h * v, q, nan, {});
+  const Eigen::Vector2d behind = solve(nullptr, true, p_W - h * v, q, nan, {});
+  const Eigen::Vector2d rate = (ahead - behind) / (2.0 * h);
+  return rate.allFinite() ? rate : Eigen::Vector2d::Zero();
+}
+
+Eigen::Vector2d WeightedCentroidController::solve(const Eigen::VectorXd* centroids, bool have_target,
+                                                  const Eigen::Vector3d& p_W, const Eigen::Vector2d& q_base,
+                                                  const Eigen::Vector2d& held, std::span<double> weights) const {
+  const int n = head_.camera_count();
+  for (double& wi : weights) wi = 0.0;
+  const bool predict = centroids == nullptr;
   std::array<CentroidTerm, kMaxCameras> terms{};
   std::array<bool, kMaxCameras> usable{};
   std::array<double, kMaxCameras> w{};
@@ -164,7 +192,7 @@ Eigen::Vector2d WeightedCentroidController::reference(const model::InputPorts& u
       term.centroid = *c;
       p_jac = p_W;
     } else {
-      term.centroid = centroids.segment<2>(2 * (i - 1));
+      term.centroid = centroids->segment<2>(2 * (i - 1));
       if (!term.centroid.allFinite()) continue;
       if (have_target) {
         p_jac = p_W;
@@ -182,6 +210,13 @@ Eigen::Vector2d WeightedCentroidController::reference(const model::InputPorts& u
   // Zhao et al., eq. (16): weights from the depth along the head's optical axes at q_base.
   const double z = have_target ? (head_.X_WH(q_base[0], q_base[1]).inverse() * p_W).z() : params_.fallback_depth;
   weights_into(z, params_.breakpoints, std::span<double>(w.data(), static_cast<size_t>(n)));
+  if (params_.weighting == CentroidWeighting::kSelected && have_target) {
+    // eq. (16)'s ramps collapsed onto eq. (7)'s switching points (file comment).
+    const int selected = model::optics::camera_for_depth(z, params_.switching_points);
+    if (selected >= 1 && selected <= n && usable[static_cast<size_t>(selected - 1)]) {
+      for (int k = 0; k < n; ++k) w[static_cast<size_t>(k)] = k == selected - 1 ? 1.0 : 0.0;
+    }
+  }
   double sum = 0.0;
   for (int k = 0; k < n; ++k) {
     if (!usable[static_cast<size_t>(k)]) w[static_cast<size_t>(k)] = 0.0;
@@ -215,6 +250,7 @@ void WeightedCentroidController::output(double /*t*/, const model::BlockState& x
                                         model::OutputPorts& y) const {
   Eigen::VectorXd& w = y[kWeights];
   y[kReference] = reference(u, x.xd.head<2>(), std::span<double>(w.data(), static_cast<size_t>(w.size())));
+  y[kReferenceRate] = reference_rate(u);
 }
 
 }  // namespace saccade::controllers

@@ -12,7 +12,16 @@
 //
 // and the angle reference is q_base + delta, q_base being the platform angles at which the
 // centroids c_i hold. The block feeds that reference to the joint servo (controllers/
-// joint_servo.hpp). docs/zhao2011.md says what x_i is (the principal point by default, the
+// joint_servo.hpp). Not in the paper (an addition, off by default: `feed_forward`): the rate of
+// that reference along the target's estimated velocity v (the Kalman filter's),
+//   thetadot_ref = d/dt (q_base + delta(p + v t)) at fixed q_base
+//                ~ (ref(p + v h) - ref(p - v h)) / (2 h),   h = T / 2,
+// for the servo's reference-rate feed-forward. Also an addition (`weights: selected`, default
+// `eq16`): the weights of eq. (16) with their ramps collapsed to steps at the switching points,
+// w = e_s with s the well-focused camera of eq. (7) at the estimate's depth: the head centres the
+// camera whose centroid is the tracking output. With eq. (16)'s ramps the step is a compromise
+// between two cameras whose axes are 23 mm apart, which leaves the selected camera off centre by
+// w_other x (parallax) across the whole ramp (docs/zhao2011.md, section 9). docs/zhao2011.md says what x_i is (the principal point by default, the
 // paper's (256, 256) on request) and how cameras that do not see the object are handled.
 #pragma once
 
@@ -63,6 +72,12 @@ enum class ImageTarget {
   kFixed,           ///< one fixed pixel for every camera, e.g. the paper's (256, 256)
 };
 
+/// Which weights eq. (15) uses.
+enum class CentroidWeighting {
+  kEq16,      ///< eq. (16) as written
+  kSelected,  ///< the eq. (7) camera alone (not in the paper; file comment)
+};
+
 /// Parameters of the controller block.
 struct WeightedCentroidParams {
   double period = 0.002;                  ///< T [s] (500 Hz, Zhao et al. III-B)
@@ -74,6 +89,9 @@ struct WeightedCentroidParams {
   double fallback_depth = 0.35;           ///< depth [m] used before any 3-D estimate exists
   double max_correction = 0.5;            ///< |delta| limit per axis [rad]
   Eigen::Vector2d initial_reference = Eigen::Vector2d::Zero();  ///< held until the first step [rad]
+  bool feed_forward = false;              ///< output the reference rate along target_velocity (not in the paper)
+  CentroidWeighting weighting = CentroidWeighting::kEq16;  ///< kSelected: not in the paper
+  std::vector<double> switching_points;   ///< z_12, z_23, ... [m] (eq. (7)), for kSelected
 
   /// @throws std::invalid_argument naming the field ("WeightedCentroidParams.period ...")
   void validate(int camera_count) const;
@@ -88,8 +106,10 @@ struct WeightedCentroidParams {
 /// | angles       | in  | 2    | rad  | q: current platform angles (encoder)
 /// | target       | in  | 3    | m    | p_W: 3-D target estimate (the predicted point in prediction mode)
 /// | target_valid | in  | 1    | 1    | 1 when `target` holds an estimate
+/// | target_velocity | in | 3  | m/s  | v: the target's estimated velocity in W (read only with feed_forward)
 /// | reference    | out | 2    | rad  | [pan, tilt] angle reference for the joint servo
 /// | weights      | out | I    | 1    | w_i of eq. (15) used for that reference (renormalised; 0: camera dropped)
+/// | reference_rate | out | 2  | rad/s | d reference / dt along v (feed_forward; else 0)
 ///
 /// Measured mode (use_prediction = false): c_i are the measured centroids, q_base = q_f, and
 /// J_i is evaluated at p_W (or, without an estimate, at the point of c_i's ray at
@@ -109,8 +129,10 @@ class WeightedCentroidController final : public model::Block {
   static constexpr int kAngles = 2;
   static constexpr int kTarget = 3;
   static constexpr int kTargetValid = 4;
+  static constexpr int kTargetVelocity = 5;
   static constexpr int kReference = 0;
   static constexpr int kWeights = 1;
+  static constexpr int kReferenceRate = 2;
 
   /// @throws std::invalid_argument naming the bad field
   WeightedCentroidController(model::optics::CameraHead head, WeightedCentroidParams params);
@@ -123,6 +145,10 @@ class WeightedCentroidController final : public model::Block {
   /// eq. (15) that gave it: all zero when no camera was usable and the reference is held.
   [[nodiscard]] Eigen::Vector2d reference(const model::InputPorts& u, const Eigen::Vector2d& held,
                                           std::span<double> weights = {}) const;
+  /// The reference rate [rad/s] for inputs `u` (zero without feed_forward, a valid target or a
+  /// finite velocity): the central difference of the prediction-mode reference at the current
+  /// angles along target_velocity (file comment).
+  [[nodiscard]] Eigen::Vector2d reference_rate(const model::InputPorts& u) const;
 
   [[nodiscard]] std::optional<model::Period> period() const override;
   [[nodiscard]] model::BlockState initial_state() const override;
@@ -132,6 +158,11 @@ class WeightedCentroidController final : public model::Block {
 
  private:
   [[nodiscard]] Eigen::Vector2d image_target(int number) const;
+  /// eq. (15)-(16) for centroids c (measured mode, `centroids` not null) or for the projections
+  /// of p_W at q_base (`centroids` null); `held` when no camera is usable.
+  [[nodiscard]] Eigen::Vector2d solve(const Eigen::VectorXd* centroids, bool have_target, const Eigen::Vector3d& p_W,
+                                      const Eigen::Vector2d& q_base, const Eigen::Vector2d& held,
+                                      std::span<double> weights) const;
   model::optics::CameraHead head_;
   WeightedCentroidParams params_;
 };

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -18,6 +20,10 @@ BayerHueFrontEnd make_front_end(const ZhaoVisionParams& p) {
     throw std::invalid_argument(fmt::format("ZhaoVisionParams.offset must be finite and >= 0 (got {})", p.offset));
   }
   if (p.min_mass < 1) throw std::invalid_argument(fmt::format("ZhaoVisionParams.min_mass must be >= 1 (got {})", p.min_mass));
+  if (p.window != 0 && (p.window < 4 || p.window % 2 != 0 || p.window > p.width || p.window > p.height)) {
+    throw std::invalid_argument(
+        fmt::format("ZhaoVisionParams.window must be 0 or even, >= 4 and <= the frame size (got {})", p.window));
+  }
   return BayerHueFrontEnd(p.thresholds, p.pattern, p.width, p.height);
 }
 
@@ -33,6 +39,7 @@ int status_code(StereoStatus s) {
 }  // namespace
 
 ZhaoVisionBlock::ZhaoVisionBlock(ZhaoVisionParams params) : params_(params), front_end_(make_front_end(params_)) {
+  if (params_.window > 0) window_front_end_.emplace(params_.thresholds, params_.pattern, params_.window, params_.window);
   for (int i = 1; i <= kZhaoCameraCount; ++i) {
     declare_input(model::PortSpec::image(fmt::format("frame_{}", i), params_.height, params_.width, CV_8UC1));
   }
@@ -49,13 +56,33 @@ ZhaoVisionBlock::ZhaoVisionBlock(ZhaoVisionParams params) : params_(params), fro
 
 bool ZhaoVisionBlock::direct_feedthrough(int /*input_port*/, int /*output_port*/) const { return false; }
 
-void ZhaoVisionBlock::update(double /*t*/, const model::BlockState& /*x*/, const model::InputPorts& u,
+void ZhaoVisionBlock::update(double /*t*/, const model::BlockState& x, const model::InputPorts& u,
                              Eigen::Ref<Eigen::VectorXd> xd_next) const {
   // Zhao et al. III-B steps (1)-(3), eq. (8)-(12), for each camera's frame of this instant.
   bool ok = true;
   for (int i = 0; i < kZhaoCameraCount; ++i) {
     ImageMoments m;
-    if (front_end_.process(u.frame(i), m) != FrontEndStatus::kOk) {
+    const double m0_prev = x.xd[4 * i];
+    if (window_front_end_ && m0_prev >= 1.0 && x.xd[18] > 0.5) {
+      // The window around the previous centroid (file comment), its origin on an even pixel so
+      // the Bayer phase is the frame's, clamped inside the frame.
+      const int w = params_.window;
+      const auto origin = [w](double centre, int size) {
+        const int o = 2 * static_cast<int>(std::lround(0.5 * (centre - 0.5 * (w - 1))));
+        return std::clamp(o, 0, size - w);
+      };
+      const int x0 = origin(x.xd[4 * i + 1] / m0_prev, params_.width);
+      const int y0 = origin(x.xd[4 * i + 2] / m0_prev, params_.height);
+      const cv::Mat window = u.frame(i)(cv::Rect(x0, y0, w, w));
+      if (window_front_end_->process(window, m) != FrontEndStatus::kOk) {
+        ok = false;
+        m = ImageMoments{};
+      }
+      m.mx += static_cast<std::int64_t>(x0) * m.m0;  // eq. (10) in frame coordinates
+      m.my += static_cast<std::int64_t>(y0) * m.m0;
+      const bool on_frame_edge = x0 == 0 || y0 == 0 || x0 + w == params_.width || y0 + w == params_.height;
+      if (!on_frame_edge) m.n_b = 0;  // eq. (12): no pixel of the window is on the image border
+    } else if (front_end_.process(u.frame(i), m) != FrontEndStatus::kOk) {
       ok = false;
       m = ImageMoments{};
     }

@@ -6,9 +6,23 @@
 // delivers the result of frame k while frame k+1 is being exposed). The platform angles at the
 // frame instant are latched with the features, so downstream blocks know the head pose the
 // centroids belong to.
+//
+// Tracking window (not in the paper, off by default: `window` = 0): the moments of a camera's
+// frame k are taken over a window x window region centred on that camera's centroid of frame
+// k-1 (the classic self-windowing of high-speed vision: the object moves a few pixels per
+// frame at 500 fps), instead of the whole frame; eq. (8)-(12) are applied as written to the
+// window's pixels. Why: the renderer draws the background with hard edges and no optical
+// low-pass, and the bilinear demosaic turns some of them into rows of red-passing pixels
+// (docs/zhao2011.md, "Demosaic fringes"); a window keeps those far from the object out of M0,
+// MX, MY. A camera that did not see the object in frame k-1 is measured over the whole frame.
+// eq. (12) on a window: when the window lies inside the frame none of its pixels is on the
+// image border, n_b = 0; when it is clamped against a frame edge the front end's count over the
+// window's edges is used (it includes that frame edge; conservative).
 #pragma once
 
 #include <Eigen/Core>
+
+#include <optional>
 
 #include "estimation/bayer_front_end.hpp"
 #include "estimation/stereo_pair_selection.hpp"
@@ -25,6 +39,7 @@ struct ZhaoVisionParams {
   double period = 0.002;           ///< T [s] (500 fps)
   double offset = 0.0;             ///< first instant [s]
   std::int64_t min_mass = 1;       ///< M0 that counts as seeing the object (eq. (13) decision)
+  int window = 0;                  ///< tracking window side [px] (even, >= 4, <= width and height); 0: whole frame (the paper)
 };
 
 /// The vision stage as a sampled block.
@@ -71,6 +86,7 @@ class ZhaoVisionBlock final : public model::Block {
  private:
   ZhaoVisionParams params_;
   BayerHueFrontEnd front_end_;
+  std::optional<BayerHueFrontEnd> window_front_end_;  ///< window x window, when window > 0
 };
 
 }  // namespace saccade::estimation

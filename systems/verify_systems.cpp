@@ -7,7 +7,7 @@
 
 #include "systems/oike2007/oike_verification.hpp"
 #include "systems/step/servo_step_verification.hpp"
-#include "systems/zhao2011/gaze_loop_verification.hpp"
+#include "systems/zhao2011/zhao_verification.hpp"
 
 namespace saccade::systems {
 
@@ -21,9 +21,9 @@ model::config::ConfigDocument load_system_config(const model::config::ConfigNode
 
 const std::map<std::string, verification::VerifySystemFactory>& verify_system_factories() {
   static const std::map<std::string, verification::VerifySystemFactory> factories{
-      {"gaze_loop", &zhao2011::make_gaze_loop_verification},
       {"joint_servo", &step::make_servo_step_verification},
-      {"oike2007", &oike2007::make_oike_verification}};
+      {"oike2007", &oike2007::make_oike_verification},
+      {"zhao2011", &zhao2011::make_zhao_verification}};
   return factories;
 }
 

@@ -1,7 +1,7 @@
 // The system kinds `saccade verify CONFIG.yaml` builds from a system definition (issue 11: the
 // loops verified are the blocks that run): joint_servo (systems/step/servo_step_verification.hpp),
-// oike2007 (systems/oike2007/oike_verification.hpp) and gaze_loop (its servo from the servo-step
-// definition, its visual loop still by hand: systems/zhao2011/gaze_loop_verification.hpp). verification::load_verify_config takes
+// oike2007 (systems/oike2007/oike_verification.hpp) and zhao2011 (the head's gaze loop:
+// systems/zhao2011/zhao_verification.hpp). verification::load_verify_config takes
 // them because the definitions live above the verification library.
 #pragma once
 

@@ -4,7 +4,7 @@
 // describes the file format and every modelling decision.
 //
 // Systems (key `system`):
-//   joint_servo, oike2007, gaze_loop  built from a system definition: the system config the
+//   joint_servo, oike2007, zhao2011  built from a system definition: the system config the
 //                file names builds the system's own diagram, linearised block by block at the
 //                operating point the file names (diagram_linearization.hpp) and simulated;
 //                registered by the caller (systems/verify_systems.hpp), since the system
@@ -51,7 +51,7 @@ struct VerifyOutcome {
 class VerifySystem {
  public:
   virtual ~VerifySystem() = default;
-  /// "joint_servo", "gaze_loop" or "lti".
+  /// "joint_servo", "oike2007", "zhao2011" or "lti".
   [[nodiscard]] virtual std::string kind() const = 0;
   /// Names a Monte Carlo sample may set (e.g. DcMotorParams fields).
   [[nodiscard]] virtual std::vector<std::string> parameter_names() const = 0;
@@ -92,7 +92,7 @@ using VerifySystemFactory = std::function<std::shared_ptr<const VerifySystem>(co
 /// Reads and validates the whole file (unknown keys are errors). Relative file names inside
 /// (axis.file, system_config, monte_carlo.covariance) are relative to the config's folder.
 /// `systems` adds the kinds built from system definitions (systems/verify_systems.hpp); the
-/// kinds gaze_loop and lti are this library's.
+/// kind lti is this library's.
 /// @throws model::config::ConfigError naming the file and key.
 VerifyConfig load_verify_config(const std::string& path, const std::map<std::string, VerifySystemFactory>& systems = {});
 

@@ -37,10 +37,13 @@ render:
                                  # apply to reference mode
 vision:
   min_mass: 1                    # a camera "sees" the object with at least 1 selected pixel
+  window_px: 128                 # tracking window around the last centroid (not in the paper; docs/zhao2011.md, section 9)
 controller:
   image_target: principal_point  # (255.5, 255.5); the paper's [256, 256] is allowed
   max_correction_rad: 0.5
   fallback_depth_m: 0.35
+  feed_forward: true             # reference rate along the Kalman velocity (not in the paper; docs/zhao2011.md)
+  weights: selected              # eq. (16)'s ramps collapsed onto eq. (7)'s switching points (not in the paper); eq16: the paper's
 predictor:
   enabled: true                  # Kalman filter + latency-compensating prediction
   sigma_a_mps2: 100.0            # 2 Hz over 0.5 m: peak acceleration 79 m/s^2
@@ -56,9 +59,11 @@ servo:                           # controllers/joint_servo.hpp; docs/motor-model
   pan:
     pid: {period: 0.002, kp: 200.0, kd: 0.6, derivative_filter_time: 5.0e-4, output_min: -24.0, output_max: 24.0}
     velocity_gain: 0.0
+    feed_forward_gain: motor     # K N + R b / (N K) + K_d of the platform's motor (controllers/joint_servo.hpp)
   tilt:
     pid: {period: 0.002, kp: 200.0, kd: 0.6, derivative_filter_time: 5.0e-4, output_min: -24.0, output_max: 24.0}
     velocity_gain: 0.0
+    feed_forward_gain: motor     # K N + R b / (N K) + K_d of the platform's motor (controllers/joint_servo.hpp)
 acquisition: point_at_target
 simulator:
   method: bdf

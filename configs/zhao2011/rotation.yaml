@@ -37,10 +37,13 @@ render:
                                  # apply to reference mode
 vision:
   min_mass: 1
+  window_px: 128                 # tracking window around the last centroid (not in the paper; docs/zhao2011.md, section 9)
 controller:
   image_target: principal_point
   max_correction_rad: 0.5
   fallback_depth_m: 0.35
+  feed_forward: true             # reference rate along the Kalman velocity (not in the paper; docs/zhao2011.md)
+  weights: selected              # eq. (16)'s ramps collapsed onto eq. (7)'s switching points (not in the paper); eq16: the paper's
 predictor:
   enabled: true
   sigma_a_mps2: 50.0             # 5 rev/s on 30 mm: centripetal acceleration 30 m/s^2
@@ -56,9 +59,11 @@ servo:
   pan:
     pid: {period: 0.002, kp: 200.0, kd: 0.6, derivative_filter_time: 5.0e-4, output_min: -24.0, output_max: 24.0}
     velocity_gain: 0.0
+    feed_forward_gain: motor     # K N + R b / (N K) + K_d of the platform's motor (controllers/joint_servo.hpp)
   tilt:
     pid: {period: 0.002, kp: 200.0, kd: 0.6, derivative_filter_time: 5.0e-4, output_min: -24.0, output_max: 24.0}
     velocity_gain: 0.0
+    feed_forward_gain: motor     # K N + R b / (N K) + K_d of the platform's motor (controllers/joint_servo.hpp)
 acquisition: point_at_target
 simulator:
   method: bdf

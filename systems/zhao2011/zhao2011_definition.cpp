@@ -27,9 +27,11 @@ ControllerOptions controller_options(const Zhao2011Config& c) {
   return {c.filter.mode == estimation::TargetFilterMode::kKalman, start_angles(c)};
 }
 
-Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2011Config& c, const ControllerOptions& o) {
+Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2011Config& c, const ControllerOptions& o,
+                                           std::shared_ptr<const model::Block> vision) {
   const model::optics::CameraHead& head = c.head->head;
-  b.add<estimation::ZhaoVisionBlock>("vision", c.vision);
+  if (vision) b.add_block("vision", std::move(vision));
+  else b.add<estimation::ZhaoVisionBlock>("vision", c.vision);
   b.add<estimation::ZhaoStereoBlock>("stereo", head, c.switching_points, c.frame_period);
   estimation::TargetFilterParams filter = c.filter;
   filter.mode = o.use_prediction ? estimation::TargetFilterMode::kKalman : estimation::TargetFilterMode::kHold;
@@ -57,6 +59,7 @@ Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2
   b.connect("vision.frame_angles", "controller.frame_angles");
   b.connect("target_filter.prediction", "controller.target");
   b.connect("target_filter.valid", "controller.target_valid");
+  b.connect("target_filter.velocity", "controller.target_velocity");
   b.connect("controller.reference", "lost_target.command");
   b.connect("stereo.valid", "lost_target.valid");
 
@@ -64,6 +67,7 @@ Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2
   for (int i = 1; i <= 4; ++i) out.frame_inputs[static_cast<size_t>(i - 1)] = fmt::format("vision.frame_{}", i);
   out.angle_inputs = {"vision.angles", "controller.angles", "lost_target.angles"};
   out.reference_output = "lost_target.command";
+  out.reference_rate_output = "controller.reference_rate";
   out.lost_state_output = "lost_target.state";
   return out;
 }
@@ -75,14 +79,27 @@ std::shared_ptr<const model::scene::SceneRenderer> scene_renderer(const Zhao2011
   return std::make_shared<const model::scene::SceneRenderer>(scene, c.render);
 }
 
-std::array<const model::scene::CameraRenderBlock*, 4> add_zhao2011_simulation(
-    model::DiagramBuilder& b, const Zhao2011Config& c, const Zhao2011Controller& ctl,
-    const std::shared_ptr<const model::scene::SceneRenderer>& renderer) {
+void add_zhao2011_actuator(model::DiagramBuilder& b, const Zhao2011Config& c, const Zhao2011Controller& ctl) {
   b.add<estimation::VelocityObserverBlock>(
       "velocity_observer", 2, estimation::AlphaBetaGains::critically_damped(c.velocity_observer_bandwidth, c.frame_period),
       c.frame_period);
   const auto& servo = b.add<controllers::JointServo>("servo", std::vector<controllers::JointServoAxis>{c.servo_pan, c.servo_tilt});
   b.add<model::plants::PanTiltPlatform>("platform", c.platform);
+  for (const std::string& input : ctl.angle_inputs) b.connect("platform.angles", input);
+  b.connect(ctl.reference_output, "servo.reference");
+  b.connect("platform.angles", "servo.angle");
+  b.connect("platform.angles", "velocity_observer.angle");
+  if (servo.has_velocity_input()) {
+    b.connect(c.velocity_observer ? "velocity_observer.velocity" : "platform.velocities", "servo.velocity");
+  }
+  if (servo.has_reference_rate_input()) b.connect(ctl.reference_rate_output, "servo.reference_rate");
+  b.connect("servo.voltage", "platform.voltage");
+}
+
+std::array<const model::scene::CameraRenderBlock*, 4> add_zhao2011_simulation(
+    model::DiagramBuilder& b, const Zhao2011Config& c, const Zhao2011Controller& ctl,
+    const std::shared_ptr<const model::scene::SceneRenderer>& renderer) {
+  add_zhao2011_actuator(b, c, ctl);
   const auto head = std::make_shared<const model::optics::CameraHead>(c.head->head);
   std::array<const model::scene::CameraRenderBlock*, 4> cameras{};
   for (int i = 1; i <= 4; ++i) {
@@ -92,14 +109,6 @@ std::array<const model::scene::CameraRenderBlock*, 4> add_zhao2011_simulation(
     b.connect("platform.velocities", name + ".rates");
     b.connect(name + ".frame", ctl.frame_inputs[static_cast<size_t>(i - 1)]);
   }
-  for (const std::string& input : ctl.angle_inputs) b.connect("platform.angles", input);
-  b.connect(ctl.reference_output, "servo.reference");
-  b.connect("platform.angles", "servo.angle");
-  b.connect("platform.angles", "velocity_observer.angle");
-  if (servo.has_velocity_input()) {
-    b.connect(c.velocity_observer ? "velocity_observer.velocity" : "platform.velocities", "servo.velocity");
-  }
-  b.connect("servo.voltage", "platform.voltage");
   return cameras;
 }
 

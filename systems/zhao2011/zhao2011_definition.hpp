@@ -16,7 +16,7 @@
 //     lost_target   controllers::TargetLossGate          the halt/restart rule of step (3) on the
 //                                                        angle reference (docs/zhao2011.md)
 //     vision.{centroids,pair,frame_angles} -> stereo; stereo.{position,valid} -> target_filter;
-//     vision.{centroids,frame_angles}, target_filter.{prediction,valid} -> controller;
+//     vision.{centroids,frame_angles}, target_filter.{prediction,valid,velocity} -> controller;
 //     controller.reference, stereo.valid -> lost_target.
 //     Left to the boundary: the four frames (vision.frame_1..4) and the measured platform
 //     angles (vision.angles, controller.angles, lost_target.angles); read by the boundary: the
@@ -79,10 +79,14 @@ struct Zhao2011Controller {
   std::vector<std::string> angle_inputs;    ///< the measured platform angles [rad]
   std::string reference_output;             ///< lost_target.command: the angle reference [rad]
   std::string lost_state_output;            ///< lost_target.state (1 while LOST)
+  std::string reference_rate_output;        ///< controller.reference_rate [rad/s] (feed-forward; 0 when off)
 };
 
-/// Adds and wires the controller's blocks (file comment).
-Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2011Config& c, const ControllerOptions& o);
+/// Adds and wires the controller's blocks (file comment). `vision`, if given, stands in for the
+/// ZhaoVisionBlock under the name "vision" (verify's geometric measurement, which has the same
+/// vector outputs and takes angles, rates and target instead of the frames).
+Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2011Config& c, const ControllerOptions& o,
+                                           std::shared_ptr<const model::Block> vision = nullptr);
 
 /// The scene the simulation and the run's sim: cameras render: the flower on c.trajectory and
 /// the background, with c.render.
@@ -93,6 +97,10 @@ Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2
 std::array<const model::scene::CameraRenderBlock*, 4> add_zhao2011_simulation(
     model::DiagramBuilder& b, const Zhao2011Config& c, const Zhao2011Controller& ctl,
     const std::shared_ptr<const model::scene::SceneRenderer>& renderer);
+/// Adds the simulation boundary's actuator (velocity observer, servo, platform) around `ctl` and
+/// closes the loop from the reference to the angles; what `verify` linearises with the cameras
+/// left out (add_zhao2011_simulation adds it too).
+void add_zhao2011_actuator(model::DiagramBuilder& b, const Zhao2011Config& c, const Zhao2011Controller& ctl);
 /// Places the simulated platform at `q0` (pan, tilt) [rad] in a context of the simulation diagram.
 void place_simulated_platform(const model::Diagram& d, model::DiagramContext& ctx, const Eigen::Vector2d& q0);
 

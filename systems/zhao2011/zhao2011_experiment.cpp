@@ -52,6 +52,7 @@ nlohmann::json metrics_json(const Zhao2011Metrics& m) {
           {"position_error_max_m", m.position_error_max_m},
           {"centroid_error_rms_px", m.centroid_error_rms_px},
           {"centroid_error_max_px", m.centroid_error_max_px},
+          {"centroid_error_rms_px_steady", m.centroid_error_rms_px_steady},
           {"tracking_losses", m.tracking_losses},
           {"selected_view_lost_frames", m.selected_view_lost_frames},
           {"selected_border_frames", m.selected_border_frames}};
@@ -103,10 +104,12 @@ class Zhao2011Experiment final : public Experiment {
     nlohmann::json with = main_prediction ? metrics_json(m) : (other_m ? metrics_json(*other_m) : nlohmann::json());
     nlohmann::json without = !main_prediction ? metrics_json(m) : (other_m ? metrics_json(*other_m) : nlohmann::json());
     if (!with.is_null()) summary.figures["with_predictor"] = {{"centroid_error_rms_px", with["centroid_error_rms_px"]},
+                                                             {"centroid_error_rms_px_steady", with["centroid_error_rms_px_steady"]},
                                                              {"centroid_error_max_px", with["centroid_error_max_px"]},
                                                              {"well_focused_correct_fraction", with["well_focused_correct_fraction"]},
                                                              {"tracking_losses", with["tracking_losses"]}};
     if (!without.is_null()) summary.figures["without_predictor"] = {{"centroid_error_rms_px", without["centroid_error_rms_px"]},
+                                                             {"centroid_error_rms_px_steady", without["centroid_error_rms_px_steady"]},
                                                                    {"centroid_error_max_px", without["centroid_error_max_px"]},
                                                                    {"well_focused_correct_fraction", without["well_focused_correct_fraction"]},
                                                                    {"tracking_losses", without["tracking_losses"]}};

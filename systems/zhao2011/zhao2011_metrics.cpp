@@ -30,8 +30,9 @@ Zhao2011Metrics compute_metrics(const Zhao2011Config& c, const Zhao2011Run& run)
   for (int i = 0; i < 3; ++i) pos[static_cast<size_t>(i)] = &run.column(fmt::format("stereo.position[{}]", i));
   ang[0] = &run.column("vision.frame_angles[0]");
   ang[1] = &run.column("vision.frame_angles[1]");
-  double sum_p2 = 0.0, sum_c2 = 0.0;
-  int n_p = 0, n_c = 0, correct = 0;
+  double sum_p2 = 0.0, sum_c2 = 0.0, sum_s2 = 0.0;
+  int n_p = 0, n_c = 0, n_s = 0, correct = 0;
+  double last_switch = -std::numeric_limits<double>::infinity();
   bool was_tracking = false;
   int last_selected = 0;
   for (size_t k = 0; k < n; ++k) {
@@ -45,7 +46,11 @@ Zhao2011Metrics compute_metrics(const Zhao2011Config& c, const Zhao2011Run& run)
     m.true_depth[k] = p_H.z();
     m.true_camera[k] = c.camera_for_depth(p_H.z());  // Zhao et al., eq. (7) on the true depth
     const bool tracking = valid[k] > 0.5;
-    if (tracking) last_selected = static_cast<int>(std::lround(cam[k]));
+    if (tracking) {
+      const int now = static_cast<int>(std::lround(cam[k]));
+      if (last_selected > 0 && now != last_selected) last_switch = t;
+      last_selected = now;
+    }
     m.selected_camera[k] = last_selected;
     if (t < c.acquisition) {
       was_tracking = tracking;
@@ -76,11 +81,16 @@ Zhao2011Metrics compute_metrics(const Zhao2011Config& c, const Zhao2011Run& run)
     const double e = (centroid - image_centre(c, last_selected)).norm();
     sum_c2 += e * e;
     ++n_c;
+    if (t - last_switch >= kSwitchSettle_s) {
+      sum_s2 += e * e;
+      ++n_s;
+    }
     m.centroid_error_max_px = std::max(m.centroid_error_max_px, e);
   }
   m.well_focused_correct_fraction = m.frames > 0 ? static_cast<double>(correct) / m.frames : 0.0;
   m.position_error_rms_m = n_p > 0 ? std::sqrt(sum_p2 / n_p) : nan;
   m.centroid_error_rms_px = n_c > 0 ? std::sqrt(sum_c2 / n_c) : nan;
+  m.centroid_error_rms_px_steady = n_s > 0 ? std::sqrt(sum_s2 / n_s) : nan;
   return m;
 }
 

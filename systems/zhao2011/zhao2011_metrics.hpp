@@ -14,6 +14,9 @@
 
 namespace saccade::systems::zhao2011 {
 
+/// Time after a change of the selected camera excluded from centroid_error_rms_px_steady [s].
+inline constexpr double kSwitchSettle_s = 0.04;
+
 struct Zhao2011Metrics {
   int frames = 0;                        ///< frames after acquisition
   int tracked_frames = 0;                ///< frames with a triangulated position
@@ -22,6 +25,9 @@ struct Zhao2011Metrics {
   double position_error_max_m = 0.0;
   double centroid_error_rms_px = 0.0;    ///< selected camera's centroid from the image centre
   double centroid_error_max_px = 0.0;
+  /// The same outside the kSwitchSettle_s after each change of the selected camera (when the
+  /// weights of eq. (16) hand the aim from one camera to the next; NaN if no frame is left).
+  double centroid_error_rms_px_steady = 0.0;
   int tracking_losses = 0;               ///< tracking -> halted transitions (eq. (13))
   int selected_view_lost_frames = 0;     ///< selected camera has M0 = 0 (object out of its view)
   int selected_border_frames = 0;        ///< selected camera has n_b > 0 (object touches its border)

@@ -135,11 +135,18 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   c.vision.period = c.frame_period;
   if (const auto vision = root.optional_child("vision")) {
     c.vision.min_mass = vision->get_or<std::int64_t>("min_mass", c.vision.min_mass);
-    vision->build("min_mass", [&] { (void)estimation::ZhaoVisionBlock(c.vision); });  // the block's own checks
+    c.vision.window = vision->get_or<int>("window_px", c.vision.window);
+    vision->build("min_mass", [&] {  // the block's own checks, each reported against its key
+      estimation::ZhaoVisionParams whole = c.vision;
+      whole.window = 0;
+      (void)estimation::ZhaoVisionBlock(whole);
+    });
+    vision->build("window_px", [&] { (void)estimation::ZhaoVisionBlock(c.vision); });
   }
 
   c.controller.period = c.frame_period;
   c.controller.breakpoints = c.breakpoints;
+  c.controller.switching_points = c.switching_points;
   if (const auto ctl = root.optional_child("controller")) {
     if (ctl->is_list("image_target")) {
       const auto v = ctl->get_numbers("image_target", 2);
@@ -151,6 +158,10 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
     }
     c.controller.max_correction = ctl->get_or<double>("max_correction_rad", c.controller.max_correction);
     c.controller.fallback_depth = ctl->get_or<double>("fallback_depth_m", c.controller.fallback_depth);
+    c.controller.feed_forward = ctl->get_or<bool>("feed_forward", c.controller.feed_forward);
+    const auto weighting = ctl->get_or<std::string>("weights", "eq16");
+    if (weighting == "selected") c.controller.weighting = controllers::CentroidWeighting::kSelected;
+    else if (weighting != "eq16") ctl->fail("weights", fmt::format("must be eq16 (the paper) or selected (got '{}')", weighting));
     ctl->build([&] { c.controller.validate(c.head->head.camera_count()); });
   }
 
@@ -175,13 +186,13 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
     obs->build("bandwidth_hz", [&] { (void)estimation::AlphaBetaGains::critically_damped(c.velocity_observer_bandwidth, c.frame_period); });
   }
 
+  if (const auto platform = root.optional_child("platform")) c.platform = model::plants::PanTiltParams::from_yaml(*platform);
   const ConfigNode servo = root.child("servo");
-  c.servo_pan = controllers::JointServoAxis::from_yaml(servo.child("pan"));
-  c.servo_tilt = controllers::JointServoAxis::from_yaml(servo.child("tilt"));
+  c.servo_pan = controllers::JointServoAxis::from_yaml(servo.child("pan"), &c.platform.pan);
+  c.servo_tilt = controllers::JointServoAxis::from_yaml(servo.child("tilt"), &c.platform.tilt);
   if (std::abs(c.servo_pan.pid.period - c.frame_period) > 1e-12 || std::abs(c.servo_tilt.pid.period - c.frame_period) > 1e-12) {
     servo.fail("pan.pid.period", "must equal 1 / camera.frame_rate_hz (the servo runs at the vision rate)");
   }
-  if (const auto platform = root.optional_child("platform")) c.platform = model::plants::PanTiltParams::from_yaml(*platform);
 
   const auto acquisition = root.get_or<std::string>("acquisition", "point_at_target");
   if (acquisition == "point_at_target") c.point_at_target = true;
@@ -231,7 +242,7 @@ Zhao2011Run run_zhao2011(const Zhao2011Config& c, bool use_prediction, bool keep
       "vision.centroids", "vision.mass", "vision.border", "vision.pair", "vision.status", "vision.frame_angles",
       "vision.frame_valid", "stereo.position", "stereo.position_head", "stereo.depth", "stereo.camera", "stereo.valid",
       "target_filter.prediction", "target_filter.valid", "controller.reference", "lost_target.command",
-      "lost_target.state", "platform.angles",
+      "lost_target.state", "controller.reference_rate", "platform.angles",
       "platform.velocities", "platform.currents", "velocity_observer.velocity", "servo.voltage"};
   model::Recorder rec(sim, model::Period{c.frame_period, 0.0}, recorded);
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -191,6 +192,91 @@ TEST(JointServo, DrivesBothPlatformAxes) {
   const Eigen::VectorXd& x = sim.context().state(diagram->block_index("platform")).xc;
   EXPECT_NEAR(x[1], target[0], 0.02 * std::abs(target[0]));
   EXPECT_NEAR(x[4], target[1], 0.02 * std::abs(target[1]));
+}
+
+}  // namespace
+}  // namespace saccade::controllers
+
+namespace saccade::controllers {
+namespace {
+
+// theta_ref = w t and thetadot_ref = w, sampled every T (a test source for the feed-forward).
+class RampSource final : public model::Block {
+ public:
+  RampSource(double rate, double period) : rate_(rate), period_(period) {
+    declare_output(model::PortSpec::vector("angle", 1, "rad"));
+    declare_output(model::PortSpec::vector("rate", 1, "rad/s"));
+  }
+  [[nodiscard]] std::optional<model::Period> period() const override { return model::Period{period_, 0.0}; }
+  void output(double t, const model::BlockState&, const model::InputPorts&, model::OutputPorts& y) const override {
+    y[0][0] = rate_ * t;
+    y[1][0] = rate_;
+  }
+
+ private:
+  double rate_, period_;
+};
+
+TEST(JointServo, FeedForwardAddsKffTimesTheReferenceRate) {
+  JointServoAxis a;
+  a.pid.kd = 0.0;
+  a.feed_forward_gain = 1.5;
+  const JointServo servo({a});
+  ASSERT_TRUE(servo.has_reference_rate_input());
+  ASSERT_EQ(servo.num_inputs(), 3);
+  EXPECT_EQ(servo.input_ports()[2].name, "reference_rate");
+  model::BlockState x{Eigen::VectorXd(), Eigen::VectorXd::Zero(PidState::kSize)};
+  model::PortValue ref, angle, rate;
+  ref.vector = Eigen::VectorXd::Constant(1, 0.01);
+  angle.vector = Eigen::VectorXd::Zero(1);
+  rate.vector = Eigen::VectorXd::Constant(1, 2.0);
+  const model::PortValue* ins[] = {&ref, &angle, &rate};
+  std::vector<model::PortValue> outs(1);
+  outs[0].vector = Eigen::VectorXd::Zero(1);
+  model::OutputPorts y(outs);
+  servo.output(0.0, x, model::InputPorts(ins), y);
+  EXPECT_NEAR(outs[0].vector[0], 200.0 * 0.01 + 1.5 * 2.0, 1e-12);  // K_p e + K_ff thetadot_ref = 2 + 3 V
+  rate.vector[0] = std::numeric_limits<double>::quiet_NaN();
+  servo.output(0.0, x, model::InputPorts(ins), y);
+  EXPECT_NEAR(outs[0].vector[0], 2.0, 1e-12);  // a NaN rate is dropped, never reaches the motor
+}
+
+TEST(JointServo, FeedForwardGainForTheMotorIsKNPlusRbOverNKPlusKd) {
+  const model::plants::DcMotorParams m;  // K 0.02, N 50, R 4, b 1e-3 (docs/motor-model.md)
+  JointServoAxis a;                      // K_d 0.6
+  EXPECT_NEAR(feed_forward_gain_for(m, a), 1.0 + 4.0 * 1e-3 / 1.0 + 0.6, 1e-12);
+}
+
+// Steady ramp w on the default axis: at the sample instants V = K_p e - K_d w + K_ff w must equal
+// K N w + R b w / (N K) + R tau_c / (N K) (steady current, tanh(w / omega_s) = 1), so
+//   e_ss = (K N + R b / (N K) + K_d - K_ff) w / K_p + R tau_c / (N K K_p).
+double ramp_error(double feed_forward_gain, double w) {
+  JointServoAxis axis;
+  axis.feed_forward_gain = feed_forward_gain;
+  model::DiagramBuilder b;
+  b.add<RampSource>("ramp", w, axis.pid.period);
+  const auto& servo = b.add<JointServo>("servo", std::vector<JointServoAxis>{axis});
+  b.add<model::plants::DcMotorAxis>("motor");
+  b.export_input("load_torque", "motor.load_torque");
+  b.connect("ramp.angle", "servo.reference");
+  if (servo.has_reference_rate_input()) b.connect("ramp.rate", "servo.reference_rate");
+  b.connect("servo.voltage", "motor.voltage");
+  b.connect("motor.angle", "servo.angle");
+  const auto diagram = b.build();
+  model::Simulator sim(diagram);
+  sim.context().exported_input(diagram->exported_input_index("load_torque")).vector << 0.0;
+  model::Recorder rec(sim, model::Period{axis.pid.period, 0.0}, {"ramp.angle", "motor.angle"});
+  sim.advance_to(0.3);
+  return rec.column("ramp.angle").back() - rec.column("motor.angle").back();
+}
+
+TEST(JointServo, FeedForwardFollowsARampWithOnlyTheFrictionDeadBand) {
+  const model::plants::DcMotorParams m;
+  const double w = 1.0, kp = 200.0, nk = m.gear_ratio * m.torque_constant;
+  const double dead_band = m.resistance * m.coulomb_friction / (nk * kp);  // 4e-4 rad
+  const double kff = feed_forward_gain_for(m, JointServoAxis{});
+  EXPECT_NEAR(ramp_error(kff, w), dead_band, 2e-6);
+  EXPECT_NEAR(ramp_error(0.0, w), kff * w / kp + dead_band, 2e-6);  // 8.42e-3 rad without it
 }
 
 }  // namespace

@@ -114,7 +114,7 @@ WeightedCentroidParams paper_params() {
 
 TEST(WeightedCentroidController, Topology) {
   const WeightedCentroidController c(model::optics::zhao2011_camera_head(), paper_params());
-  ASSERT_EQ(c.num_inputs(), 5);
+  ASSERT_EQ(c.num_inputs(), 6);
   EXPECT_EQ(c.input_ports()[0].name, "centroids");
   EXPECT_EQ(c.input_ports()[0].size, 8);
   EXPECT_EQ(c.input_ports()[0].unit, "px");
@@ -123,7 +123,11 @@ TEST(WeightedCentroidController, Topology) {
   EXPECT_EQ(c.input_ports()[3].name, "target");
   EXPECT_EQ(c.input_ports()[3].unit, "m");
   EXPECT_EQ(c.input_ports()[4].name, "target_valid");
-  ASSERT_EQ(c.num_outputs(), 2);
+  EXPECT_EQ(c.input_ports()[5].name, "target_velocity");
+  EXPECT_EQ(c.input_ports()[5].unit, "m/s");
+  ASSERT_EQ(c.num_outputs(), 3);
+  EXPECT_EQ(c.output_ports()[2].name, "reference_rate");
+  EXPECT_EQ(c.output_ports()[2].unit, "rad/s");
   EXPECT_EQ(c.output_ports()[0].name, "reference");
   EXPECT_EQ(c.output_ports()[0].unit, "rad");
   EXPECT_EQ(c.output_ports()[1].name, "weights");
@@ -155,15 +159,17 @@ struct Inputs {
   Eigen::VectorXd angles = Eigen::VectorXd::Zero(2);
   Eigen::VectorXd target = Eigen::VectorXd::Zero(3);
   Eigen::VectorXd valid = Eigen::VectorXd::Ones(1);
-  std::array<model::PortValue, 5> values;
-  std::array<const model::PortValue*, 5> ptrs{};
+  Eigen::VectorXd velocity = Eigen::VectorXd::Zero(3);
+  std::array<model::PortValue, 6> values;
+  std::array<const model::PortValue*, 6> ptrs{};
   model::InputPorts ports() {
     values[0].vector = centroids;
     values[1].vector = frame_angles;
     values[2].vector = angles;
     values[3].vector = target;
     values[4].vector = valid;
-    for (size_t i = 0; i < 5; ++i) ptrs[i] = &values[i];
+    values[5].vector = velocity;
+    for (size_t i = 0; i < 6; ++i) ptrs[i] = &values[i];
     return model::InputPorts(std::span<const model::PortValue* const>(ptrs.data(), ptrs.size()));
   }
 };
@@ -173,16 +179,21 @@ struct Inputs {
 //   p_x cos psi - p_z sin psi = a            -> psi
 //   (p_y, r) = R_x(phi) applied to (a, s) in the (y, z) plane, r = p_x sin psi + p_z cos psi,
 //   s = sqrt(p_y^2 + r^2 - a^2)              -> phi = atan2(a r - s p_y, a p_y + s r)
-TEST(WeightedCentroidController, RepeatedStepsPutTheTargetOnCameraFoursAxis) {
-  const auto head = model::optics::zhao2011_camera_head();
-  const WeightedCentroidController c(head, paper_params());
-  const Eigen::Vector3d p(0.08, -0.05, 1.1);  // beyond D_4: camera 4 alone (eq. (16))
+Eigen::Vector2d camera_four_aim(const Eigen::Vector3d& p) {
   const double a = 0.0115;
   const double rho = std::hypot(p.x(), p.z()), base = std::atan2(p.x(), p.z());
   const double psi = base - std::asin(a / rho);  // p_x cos psi - p_z sin psi = rho sin(base - psi) = a
   const double r = p.x() * std::sin(psi) + p.z() * std::cos(psi);
   const double s = std::sqrt(p.y() * p.y() + r * r - a * a);
-  const double phi = std::atan2(a * r - s * p.y(), a * p.y() + s * r);
+  return {psi, std::atan2(a * r - s * p.y(), a * p.y() + s * r)};
+}
+
+TEST(WeightedCentroidController, RepeatedStepsPutTheTargetOnCameraFoursAxis) {
+  const auto head = model::optics::zhao2011_camera_head();
+  const WeightedCentroidController c(head, paper_params());
+  const Eigen::Vector3d p(0.08, -0.05, 1.1);  // beyond D_4: camera 4 alone (eq. (16))
+  const double a = 0.0115;
+  const double psi = camera_four_aim(p)[0], phi = camera_four_aim(p)[1];
   ASSERT_NEAR(p.x() * std::cos(psi) - p.z() * std::sin(psi), a, 1e-15);
 
   for (const bool predict : {false, true}) {
@@ -220,6 +231,69 @@ TEST(WeightedCentroidController, MeasuredModeBaseIsTheFrameAnglesAndItHoldsWhenB
   const Eigen::Vector2d q = c.reference(in.ports(), held);
   EXPECT_NEAR(q[0], 0.1, 1e-12);
   EXPECT_NEAR(q[1], 0.05, 1e-12);
+}
+
+// weights: selected (not in the paper): eq. (16)'s ramps collapsed onto eq. (7)'s switching
+// points; at 350 mm (between D_2 and D_3, the paper's z_23 = 453 mm above it) camera 2 alone,
+// and repeated steps centre camera 2 exactly on the target.
+TEST(WeightedCentroidController, SelectedWeightingCentresTheEq7Camera) {
+  const auto head = model::optics::zhao2011_camera_head();
+  auto params = paper_params();
+  params.use_prediction = true;
+  params.weighting = CentroidWeighting::kSelected;
+  params.switching_points = {0.215, 0.453, 0.732};  // the paper's (IV)
+  const WeightedCentroidController c(head, params);
+  const Eigen::Vector3d p(0.01, 0.005, 0.35);
+  Inputs in;
+  in.target = p;
+  Eigen::Vector2d q(0.0, 0.0);
+  std::array<double, 4> w{};
+  for (int k = 0; k < 6; ++k) {
+    in.angles = q;
+    q = c.reference(in.ports(), q, w);
+  }
+  EXPECT_EQ(w[0], 0.0);
+  EXPECT_EQ(w[1], 1.0);
+  EXPECT_EQ(w[2], 0.0);
+  EXPECT_EQ(w[3], 0.0);
+  const auto c2 = head.camera(2).intrinsics.project(head.X_WC(2, q[0], q[1]).inverse() * p);
+  ASSERT_TRUE(c2.has_value());
+  EXPECT_NEAR(c2->x(), head.camera(2).intrinsics.cx(), 1e-6);
+  EXPECT_NEAR(c2->y(), head.camera(2).intrinsics.cy(), 1e-6);
+  params.switching_points.pop_back();
+  EXPECT_THROW(WeightedCentroidController(head, params), std::invalid_argument);
+}
+
+// The reference-rate feed-forward (not in the paper): with camera 4 alone (beyond D_4) and the
+// head on camera 4's aim, the rate along v is the time derivative of the closed-form aim angles
+// psi(p), phi(p): pan analytically, d psi/dt = (p_z v_x - p_x v_z) / rho^2 + a (p_x v_x + p_z v_z)
+// / (rho^2 sqrt(rho^2 - a^2)); tilt by a fine central difference of the closed form. Off by
+// default, and zero without a target.
+TEST(WeightedCentroidController, ReferenceRateIsTheTimeDerivativeOfTheAimAlongTheVelocity) {
+  const auto head = model::optics::zhao2011_camera_head();
+  auto params = paper_params();
+  params.use_prediction = true;
+  params.feed_forward = true;
+  const WeightedCentroidController c(head, params);
+  const Eigen::Vector3d p(0.08, -0.05, 1.1), v(0.9, 0.3, -2.0);
+  Inputs in;
+  in.target = p;
+  in.velocity = v;
+  in.angles = camera_four_aim(p);
+  const Eigen::Vector2d rate = c.reference_rate(in.ports());
+  const double a = 0.0115, rho2 = p.x() * p.x() + p.z() * p.z();
+  const double pan_rate = (p.z() * v.x() - p.x() * v.z()) / rho2 + a * (p.x() * v.x() + p.z() * v.z()) / (rho2 * std::sqrt(rho2 - a * a));
+  const double h = 1e-6;
+  const double tilt_rate = (camera_four_aim(p + h * v)[1] - camera_four_aim(p - h * v)[1]) / (2.0 * h);
+  // The block's central difference over +-T/2 has a truncation error O((|v| T / 2 / rho)^2), 3e-6
+  // relative here (2 mm of a 1.1 m range).
+  EXPECT_NEAR(rate[0], pan_rate, 1e-5 * std::abs(pan_rate));
+  EXPECT_NEAR(rate[1], tilt_rate, 1e-5 * std::abs(tilt_rate) + 1e-9);
+  in.valid[0] = 0.0;
+  EXPECT_EQ(c.reference_rate(in.ports()), Eigen::Vector2d::Zero());
+  params.feed_forward = false;
+  in.valid[0] = 1.0;
+  EXPECT_EQ(WeightedCentroidController(head, params).reference_rate(in.ports()), Eigen::Vector2d::Zero());
 }
 
 // The weights output: eq. (16) at the target's depth when every camera sees it, renormalised

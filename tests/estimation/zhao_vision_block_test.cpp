@@ -103,6 +103,46 @@ TEST(ZhaoVisionBlock, OneFrameOfLatencyAndKnownFeatures) {
   EXPECT_EQ(h.port(ZhaoVisionBlock::kFrameAngles), Eigen::Vector2d(0.5, 0.5));
 }
 
+// The tracking window (not in the paper): a camera that saw the object in frame k-1 is measured
+// over the window around that centroid, so a red speck far from the object drops out of the
+// moments. Reference: the whole-frame front end on the same frame without the speck.
+TEST(ZhaoVisionBlock, TrackingWindowDropsASpeckFarFromTheObject) {
+  constexpr int kBig = 32;
+  const auto paint = [](bool speck) {
+    cv::Mat m(kBig, kBig, CV_8UC1, cv::Scalar(0));
+    const auto red_cell = [&m](int x0, int y0, int cells) {  // RGGB cells of (200, 20, 20)
+      for (int y = y0; y < y0 + 2 * cells; ++y)
+        for (int x = x0; x < x0 + 2 * cells; ++x)
+          m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>((y % 2 == 0) ? (x % 2 == 0 ? 200 : 20) : (x % 2 == 0 ? 20 : 20));
+    };
+    red_cell(12, 12, 2);           // the object: 4 x 4 pixels at (12..15, 12..15)
+    if (speck) red_cell(28, 2, 1);  // a speck 15 px away
+    return m;
+  };
+  ZhaoVisionParams p;
+  p.width = p.height = kBig;
+  p.window = 16;
+  const ZhaoVisionBlock b(p);
+  model::BlockState x = b.initial_state();
+  VisionHarness h(b);
+  const cv::Mat black(kBig, kBig, CV_8UC1, cv::Scalar(0)), with = paint(true);
+  ImageMoments clean, whole;
+  ASSERT_EQ(b.front_end().process(paint(false), clean), FrontEndStatus::kOk);
+  ASSERT_EQ(b.front_end().process(with, whole), FrontEndStatus::kOk);
+  ASSERT_GT(whole.m0, clean.m0);  // the speck is selected
+  h.instant(b, x, {with, black, black, black}, {0.0, 0.0});  // frame 0: nothing seen before, whole frame
+  h.instant(b, x, {with, black, black, black}, {0.0, 0.0});  // frame 1: the window; outputs frame 0
+  EXPECT_EQ(h.port(ZhaoVisionBlock::kMass)[0], static_cast<double>(whole.m0));
+  h.instant(b, x, {black, black, black, black}, {0.0, 0.0});  // outputs frame 1
+  EXPECT_EQ(h.port(ZhaoVisionBlock::kMass)[0], static_cast<double>(clean.m0));
+  EXPECT_DOUBLE_EQ(h.port(ZhaoVisionBlock::kCentroids)[0], static_cast<double>(clean.mx) / clean.m0);
+  EXPECT_DOUBLE_EQ(h.port(ZhaoVisionBlock::kCentroids)[1], static_cast<double>(clean.my) / clean.m0);
+  EXPECT_EQ(h.port(ZhaoVisionBlock::kBorder)[0], 0.0);  // the window lies inside the frame
+  ZhaoVisionParams bad = p;
+  bad.window = 15;
+  EXPECT_THROW(ZhaoVisionBlock{bad}, std::invalid_argument);
+}
+
 TEST(ZhaoVisionBlock, RejectsBadParameters) {
   auto p = small_params();
   p.period = -1.0;

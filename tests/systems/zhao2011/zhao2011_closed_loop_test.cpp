@@ -31,7 +31,7 @@ Zhao2011Config shipped(const std::string& name, double duration) {
   return c;
 }
 
-void expect_tracks(const Zhao2011Config& c, bool prediction) {
+Zhao2011Metrics expect_tracks(const Zhao2011Config& c, bool prediction) {
   const Zhao2011Run run = run_zhao2011(c, prediction, false, "test");
   const Zhao2011Metrics m = compute_metrics(c, run);
   // 0.5 s at 500 fps: rows t = 0, 0.002, ..., 0.5; after acquisition (0.02 s) 241 of them.
@@ -42,16 +42,24 @@ void expect_tracks(const Zhao2011Config& c, bool prediction) {
                  std::to_string(m.well_focused_correct_fraction));
   ::testing::Test::RecordProperty(prediction ? "centroid_rms_px_with_predictor" : "centroid_rms_px_without_predictor",
                  std::to_string(m.centroid_error_rms_px));
+  return m;
 }
 
+// Issue 14's bounds (docs/zhao2011.md, section 9), on the shipped controller with the predictor.
 TEST(Zhao2011ClosedLoop, BackAndForthKeepsTheObjectInTheSelectedView) {
   const Zhao2011Config c = shipped("back_and_forth.yaml", 0.5);  // one full 200 -> 1200 -> 200 mm cycle
-  expect_tracks(c, true);
+  const Zhao2011Metrics m = expect_tracks(c, true);
+  EXPECT_LE(m.centroid_error_rms_px_steady, 6.0);  // outside the 40 ms after each camera switch
+  EXPECT_EQ(m.tracking_losses, 0);
 }
 
 TEST(Zhao2011ClosedLoop, RotationKeepsTheObjectInTheSelectedView) {
   const Zhao2011Config c = shipped("rotation.yaml", 0.5);  // 2.5 revolutions
-  expect_tracks(c, false);
+  const Zhao2011Metrics m = expect_tracks(c, true);
+  EXPECT_LE(m.centroid_error_rms_px, 8.0);
+  EXPECT_LE(m.centroid_error_max_px, 30.0);
+  EXPECT_EQ(m.tracking_losses, 0);
+  EXPECT_GE(m.well_focused_correct_fraction, 0.99);
 }
 
 TEST(Zhao2011Config, UnknownKeyNamesFileAndKey) {

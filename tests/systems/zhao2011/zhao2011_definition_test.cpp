@@ -45,7 +45,8 @@ const std::vector<testing::HandBlock>& hand_controller() {
         {"frame_angles", "vision.frame_angles"},
         {"angles", "boundary"},
         {"target", "target_filter.prediction"},
-        {"target_valid", "target_filter.valid"}}},
+        {"target_valid", "target_filter.valid"},
+        {"target_velocity", "target_filter.velocity"}}},
       {"lost_target", typeid(controllers::TargetLossGate),
        {{"command", "controller.reference"}, {"angles", "boundary"}, {"valid", "stereo.valid"}}},
   };

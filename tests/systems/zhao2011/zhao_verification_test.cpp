@@ -1,0 +1,33 @@
+// `saccade verify configs/verification/zhao2011.yaml`: Zhao et al.'s gaze loop linearised from
+// the system's own definition (controller + actuator, the geometric point measurement for the
+// cameras and the vision block) meets its spec, and its linear model agrees with the nonlinear
+// simulation of the same diagram on the small step.
+#include "systems/zhao2011/zhao_verification.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "systems/verify_systems.hpp"
+
+namespace saccade::systems::zhao2011 {
+namespace {
+
+TEST(ZhaoVerification, ShippedConfigMeetsItsMarginsAndTheStepComparison) {
+  const auto c = load_system_verify_config(std::string(SACCADE_SOURCE_DIR) + "/configs/verification/zhao2011.yaml");
+  EXPECT_EQ(c.system->kind(), "zhao2011");
+  const verification::Verification v = verification::verify(c);
+  ASSERT_TRUE(v.outcome.analysis.stable);
+  EXPECT_GE(v.outcome.metrics.at("gain_margin_db"), 6.0);
+  EXPECT_GE(v.outcome.metrics.at("phase_margin_deg"), 45.0);
+  ASSERT_TRUE(v.outcome.step_comparison.has_value());
+  // Pan step that re-aims the head at a target 3.5 mm further right at 350 mm: atan by hand.
+  EXPECT_NEAR(v.outcome.step_comparison->amplitude, std::atan(0.0035 / 0.35), 1e-9);
+  EXPECT_LE(v.outcome.step_comparison->max_abs_error_fraction, 0.05);
+  EXPECT_TRUE(v.passed);
+  ::testing::Test::RecordProperty("gain_margin_db", std::to_string(v.outcome.metrics.at("gain_margin_db")));
+  ::testing::Test::RecordProperty("phase_margin_deg", std::to_string(v.outcome.metrics.at("phase_margin_deg")));
+}
+
+}  // namespace
+}  // namespace saccade::systems::zhao2011
