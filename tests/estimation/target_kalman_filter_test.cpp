@@ -1,12 +1,17 @@
 // Tests of the target Kalman filter: the steady-state gain against Kalata's closed form,
 // zero steady-state error and an exact latency-compensating prediction on a constant-velocity
-// target, coasting and reset, the hold mode, topology and bad parameters.
+// target, the alpha-beta steady-state error on a circular target, coasting and reset, the hold
+// mode, topology and bad parameters.
 #include "estimation/target_kalman_filter.hpp"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <array>
 #include <cmath>
+#include <complex>
+#include <numbers>
 #include <string>
 
 namespace saccade::estimation {
@@ -70,6 +75,49 @@ TEST(TargetKalmanFilter, ConstantVelocityTargetHasZeroSteadyStateErrorAndAnExact
   EXPECT_LT((h.velocity() - v).norm(), 1e-7);
   EXPECT_LT((h.prediction() - (truth + v * p.lead)).norm(), 1e-9);
   EXPECT_TRUE(h.ok());
+}
+
+// A target on a circle (Zhao et al.'s Fig. 9: 30 mm at 5 rev/s) through the constant-velocity
+// filter: in steady state the filter is the alpha-beta filter with Kalata's gains, a linear
+// recursion s_k = A s_{k-1} + K z_k, A = (I - K H) F, whose prediction p + L v answers
+// z_k = R e^{j w k T} with G(e^{jwT}) R e^{j w k T}, G(q) = [1 L] (q I - A)^-1 K q. The truth at
+// the predicted instant is R e^{j w (k T + L)}, so the prediction misses the circle by the
+// constant R |G(e^{jwT}) - e^{j w L}| (x and y are the real and imaginary parts).
+TEST(TargetKalmanFilter, CircularTargetHasTheAlphaBetaFiltersSteadyStateError) {
+  TargetFilterParams p;
+  p.noise = {AxisNoise{50.0, 5e-4}, AxisNoise{50.0, 5e-4}, AxisNoise{50.0, 5e-3}};  // configs/zhao2011/rotation.yaml
+  p.lead = 0.0025;
+  p.gate_sigma = 0.0;
+  const TargetFilterBlock b(p);
+  model::BlockState x = b.initial_state();
+  Harness h;
+  const double R = 0.03, w = 2.0 * std::numbers::pi * 5.0, T = p.period, L = p.lead;
+  const auto circle = [&](double t) { return Eigen::Vector3d(R * std::cos(w * t), R * std::sin(w * t), 0.35); };
+  // By hand: Kalata's gains and the complex frequency response.
+  const double lambda = 50.0 * T * T / 5e-4, root = std::sqrt(lambda * lambda + 8.0 * lambda);
+  const double alpha = -(lambda * lambda + 8.0 * lambda - (lambda + 4.0) * root) / 8.0;
+  const double beta = (lambda * lambda + 4.0 * lambda - lambda * root) / 4.0;
+  const Eigen::Matrix2d F{{1.0, T}, {0.0, 1.0}};
+  const Eigen::Vector2d K(alpha, beta / T);
+  const Eigen::Matrix2d A = (Eigen::Matrix2d::Identity() - K * Eigen::RowVector2d(1.0, 0.0)) * F;
+  const std::complex<double> q = std::polar(1.0, w * T);
+  const Eigen::Matrix2cd M = q * Eigen::Matrix2cd::Identity() - A.cast<std::complex<double>>();
+  const Eigen::Vector2cd s = M.inverse() * (K.cast<std::complex<double>>() * q);
+  const std::complex<double> G = s[0] + L * s[1];
+  const double expected = R * std::abs(G - std::polar(1.0, w * L));
+  ASSERT_GT(expected, 1e-4);  // the constant-velocity model does lag on a circle
+  double lo = 1e9, hi = 0.0;
+  for (int k = 0; k <= 5000; ++k) {
+    h.step(b, x, circle(k * T), true);
+    if (k >= 4900) {
+      const double e = (h.prediction() - circle(k * T + L)).head<2>().norm();
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+    }
+  }
+  EXPECT_NEAR(lo, expected, 1e-6 * expected + 1e-12);
+  EXPECT_NEAR(hi, expected, 1e-6 * expected + 1e-12);
+  ::testing::Test::RecordProperty("circle_prediction_error_m", std::to_string(expected));
 }
 
 TEST(TargetKalmanFilter, CoastsOnThePredictionAndResetsAfterMaxCoast) {

@@ -45,8 +45,12 @@ std::filesystem::path write_configs(const std::filesystem::path& dir, const std:
   std::string scene = testing::read_text(kSrc + "/configs/zhao2011/rotation.yaml");
   scene = std::regex_replace(scene, std::regex("\\nduration_s: 2\\.0 "), "\nduration_s: 0.4 ");
   scene = std::regex_replace(scene, std::regex("\\ncompare_predictor: true"), "\ncompare_predictor: false");
+  // The run's unit is in position mode and takes no reference rate, so simulate's servo is
+  // compared without its feed-forward (the controller, window and weights stay the shipped ones).
+  scene = std::regex_replace(scene, std::regex("feed_forward_gain: motor"), "feed_forward_gain: 0.0");
   scene = std::regex_replace(scene, std::regex("file: camera_head\\.yaml"), "file: " + kSrc + "/configs/zhao2011/camera_head.yaml");
   EXPECT_NE(scene.find("duration_s: 0.4"), std::string::npos);
+  EXPECT_EQ(scene.find("feed_forward_gain: motor"), std::string::npos);
   std::ofstream(dir / "rotation.yaml") << scene;
   const std::string run = std::regex_replace(testing::shipped_hw_config(run_config),
                                        std::regex(kSrc + "/configs/zhao2011/rotation\\.yaml"), (dir / "rotation.yaml").string());
@@ -126,8 +130,10 @@ void record(const Comparison& c, const std::string& prefix) {
 // (docs/zhao2011.md), so the angles differ by up to the swing itself: kAngleTolerance 0.13 rad
 // (measured 0.104 rad over these 0.4 s). The camera selection does not depend on the pointing (the
 // flower stays at 350 mm, mid-way in camera 2's range 215-453 mm): both >= 0.95 and within
-// 0.05. The centroid error is larger in the run by the lag: pinned at <= 2x simulate's
-// (measured 53.1 vs 39.1 px). Two runs of this config can differ by one count in a reading
+// 0.05. The centroid error is larger in the run by the lag, and the lag is the unit's: 53.1 px
+// (simulate 39.1) before the tracking window and the selected weights (docs/zhao2011.md section
+// 9), 51.6 px (simulate 12.5, its servo without feed-forward) after them, which shrink
+// simulate's error but cannot make the unit faster. Pinned: simulate's < run <= 60 px. Two runs of this config can differ by one count in a reading
 // (docs/zhao2011.md section 8): every tolerance here is far above that.
 TEST(Zhao2011LockstepEquivalence, ShippedRunFollowsSimulateWithinTheDevsimServoLag) {
   const auto dir = testing::scratch_dir("zhao_lockstep_equivalence");
@@ -140,7 +146,7 @@ TEST(Zhao2011LockstepEquivalence, ShippedRunFollowsSimulateWithinTheDevsimServoL
   EXPECT_GE(c.sim.well_focused_correct_fraction, 0.95);
   EXPECT_NEAR(c.run["well_focused_correct_fraction"].get<double>(), c.sim.well_focused_correct_fraction, 0.05);
   EXPECT_GT(c.run["centroid_error_rms_px"].get<double>(), c.sim.centroid_error_rms_px) << "the slower unit lags more";
-  EXPECT_LE(c.run["centroid_error_rms_px"].get<double>(), 2.0 * c.sim.centroid_error_rms_px);
+  EXPECT_LE(c.run["centroid_error_rms_px"].get<double>(), 60.0);
   // The start poses differ by up to half a count, and the first reference (q + delta, eq. (15))
   // by as much again through the centroids of frames rendered half a count apart.
   EXPECT_LE(c.first_command_error, 2.0 * kHalfCount);
