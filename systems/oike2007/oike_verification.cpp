@@ -83,23 +83,7 @@ class OikeVerification final : public v::VerifySystem {
     out.step_label = fmt::format("left pan angle [rad] for a {:g} m lateral step of the target at {:g} m ({:.4g} rad)",
                                  offset_, target_.z(), amplitude);
     const int samples = static_cast<int>(std::floor(duration_ / T + 1e-9)) + 1;
-    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(samples, 0.0, (samples - 1) * T);
-    const Eigen::VectorXd lin = v::linear_step_samples(target.model, offset_, samples);
-    const Eigen::VectorXd sim = simulate(step, samples).array() - pan0;
-    v::StepInfoOptions info;
-    info.y_init = pan0;
-    info.reference = pan0 + amplitude;
-    out.linear_step = v::TimeResponse{t, (pan0 + lin.array()).matrix()};
-    out.nonlinear_step = v::TimeResponse{t, (pan0 + sim.array()).matrix()};
-    const double dc = v::remove_unused_states(target.model).dc_gain()(0, 0);
-    if (out.analysis.stable && std::isfinite(dc)) {
-      out.linear_step_info = v::step_info(t, out.linear_step->y, pan0 + offset_ * dc, info);
-      v::add_step_metrics(out.metrics, *out.linear_step_info, "linear_");
-    }
-    out.nonlinear_step_info = v::step_info(t, out.nonlinear_step->y, out.nonlinear_step->y(samples - 1), info);
-    v::add_step_metrics(out.metrics, *out.nonlinear_step_info, "");
-    out.step_comparison = v::compare_steps(lin, sim, amplitude, T, std::string(kComparedOutput) + " [rad]");
-    out.metrics["step_comparison_error_fraction"] = out.step_comparison->max_abs_error_fraction;
+    add_target_step(out, target.model, offset_, simulate(step, samples), pan0, amplitude, T, kComparedOutput);
 
     const controllers::OikePidParams& pid = system_.pan_pid;
     out.notes = {
@@ -166,9 +150,7 @@ class OikeVerification final : public v::VerifySystem {
     model::Simulator sim(diagram, system_.simulator);
     const double t = kSettleFrames * T;
     sim.advance_to(t);  // the instant at t itself is not processed yet
-    model::DiagramContext ctx = diagram->create_context();
-    for (int k = 0; k < diagram->num_blocks(); ++k) ctx.state(k) = sim.context().state(k);
-    return {diagram, std::move(ctx), t};
+    return {diagram, copy_states(*diagram, sim), t};
   }
 
   /// The compared output at the frames from the step instant on.
@@ -176,12 +158,7 @@ class OikeVerification final : public v::VerifySystem {
     const double T = frame_period(), t0 = kSettleFrames * T;
     const Built built = build(step, false);
     model::Simulator sim(built.diagram, system_.simulator);
-    model::Recorder rec(sim, model::Period{T, t0}, {"ptu_left.angles"});
-    sim.advance_to(t0 + (samples - 1) * T + 0.5 * T);
-    const auto& y = rec.column(kComparedOutput);
-    if (static_cast<int>(y.size()) != samples)
-      throw std::runtime_error(fmt::format("oike2007 verification: {} samples recorded, {} expected", y.size(), samples));
-    return Eigen::Map<const Eigen::VectorXd>(y.data(), samples);
+    return record_samples(sim, T, t0, samples, "ptu_left.angles", kComparedOutput);
   }
 
   OikeSystemConfig system_;
