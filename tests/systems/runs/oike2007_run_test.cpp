@@ -78,6 +78,11 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
       std::regex_replace(shipped("oike2007_sim.yaml"), std::regex(kSrc + "/configs/oike2007/pendulum.yaml"), (dir / "pendulum.yaml").string());
   text = std::regex_replace(text, std::regex("timeout: 0\\.5 "), "timeout: 5.0 ");
   ASSERT_NE(text.find("timeout: 5.0"), std::string::npos);
+  // Likewise 1 s instead of the driver's 100 ms for a PTU reply: on a loaded 2-core machine the
+  // simulator's thread can be descheduled that long, and a resynchronisation that misses too
+  // is a lost link (seen under ctest -j2 beside the renderers).
+  text = std::regex_replace(text, std::regex("devsim\\+ptu:\\?accel=10\""), "devsim+ptu:?accel=10&timeout_ms=1000\"");
+  ASSERT_NE(text.find("timeout_ms=1000"), std::string::npos);
   const auto run = load_loop_run(write_config(dir, text).string());
   ASSERT_NO_THROW(run->run(dir, 2.0));
   for (const char* f : {"log.csv", "loop_stats.json", "summary.json", "run.log"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
