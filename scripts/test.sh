@@ -9,8 +9,8 @@
 # build; ccache (used when installed, CCACHE_BASEDIR = the repository) lets a fresh clone on a
 # machine that built before reuse every object.
 #
-# Time: the whole command stays within SACCADE_TIME_BUDGET_S (default 3600 s; CI's hard limit is
-# 5400 s). A stage after the Release suite runs under `timeout` with what is left of the budget;
+# Time: the whole command stays within SACCADE_TIME_BUDGET_S (default 2700 s, well under an hour on
+# 2 cores; CI's hard limit is 5400 s). A stage after the Release suite runs under `timeout` with what is left of the budget;
 # a stage that cannot fit (a cold ccache: the instrumented build alone takes ~50 min on 2 cores)
 # is stopped and reported as skipped with its reason, never allowed to push the command past
 # the budget. What it compiled stays in ccache, so the next run on the machine completes it.
@@ -22,7 +22,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 jobs=$(nproc)
-budget=${SACCADE_TIME_BUDGET_S:-3600}
+budget=${SACCADE_TIME_BUDGET_S:-2700}
 # The sanitizer stage gates once it has been seen green on the current tree (issue 18 item 6);
 # until then it reports (SACCADE_SANITIZERS_GATE=1 makes a failure fail the command).
 gate=${SACCADE_SANITIZERS_GATE:-0}
