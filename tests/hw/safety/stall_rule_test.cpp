@@ -53,29 +53,50 @@ TEST(StallRule, OffWhenTheTimeIsZero) {
   for (int k = 0; k < 1000; ++k) EXPECT_FALSE(r.update(StallParams{0.0, 0.05}, 0.01 * k, 0.0, true));
 }
 
+using hw::testing::ProbeDevice;
+
+// A FakeClock loop at T = 10 ms requesting 0.5 rad/s of a unit whose angle never changes, under
+// a supervisor with kParams (a_max 100 rad/s^2, so the request passes in one cycle).
+struct StillUnitLoop {
+  static constexpr double kT = 0.01;
+  FakeClock clock;
+  ProbeDevice unit{"pan_tilt", {model::PortSpec::vector("rate_command", 2, "rad/s")}, {model::PortSpec::vector("angle", 2, "rad")}};
+  std::array<double, 2> rate{0.5, 0.0};
+  FixedRateLoop loop{testing::constant_rate(kT, &rate), {&unit}, clock, loop_config()};
+  SafetySupervisor& supervisor = add_supervisor(loop);
+
+  static LoopConfig loop_config() {
+    LoopConfig c;
+    c.period = kT;
+    c.watchdog_thread = false;
+    return c;
+  }
+  static SafetySupervisor& add_supervisor(FixedRateLoop& loop) {
+    const AxisLimits l{-1.0, 1.0, 2.0, 100.0};
+    SafetyConfig sc = SafetyConfig::for_pan_tilt("pan_tilt", CommandKind::kVelocity, l, l);
+    sc.stall = kParams;
+    auto owned = std::make_unique<SafetySupervisor>(sc);
+    SafetySupervisor& s = *owned;
+    loop.add_filter(std::move(owned));
+    return s;
+  }
+  LoopResult run() {
+    loop.configure();
+    loop.activate();
+    return loop.run(1000);
+  }
+};
+
 TEST(StallRule, SupervisorTripsAStillUnitAtTheHandComputedSlot) {
   // T = 10 ms, rate 0.5 rad/s requested, a_max 100 rad/s^2. The supervisor's first output is
   // 0 (u_prev = 0, dt = 0), the second 0.5. The rule sees u_{k-1}: not commanded at k = 0, 1
   // (the window restarts at t = 0.01), commanded from k = 2; stall when t_k - 0.01 >= 0.1:
   // k = 11. The unit's angle never changes.
-  const double T = 0.01;
-  FakeClock clock;
-  hw::testing::ProbeDevice unit("pan_tilt", {model::PortSpec::vector("rate_command", 2, "rad/s")},
-                                {model::PortSpec::vector("angle", 2, "rad")});
-  const std::array<double, 2> rate{0.5, 0.0};
-  LoopConfig c;
-  c.period = T;
-  c.watchdog_thread = false;
-  FixedRateLoop loop(testing::constant_rate(T, &rate), {&unit}, clock, c);
-  const AxisLimits l{-1.0, 1.0, 2.0, 100.0};
-  SafetyConfig sc = SafetyConfig::for_pan_tilt("pan_tilt", CommandKind::kVelocity, l, l);
-  sc.stall = kParams;
-  auto owned = std::make_unique<SafetySupervisor>(sc);
-  SafetySupervisor& supervisor = *owned;
-  loop.add_filter(std::move(owned));
-  loop.configure();
-  loop.activate();
-  const LoopResult r = loop.run(1000);
+  StillUnitLoop rig;
+  SafetySupervisor& supervisor = rig.supervisor;
+  ProbeDevice& unit = rig.unit;
+  const double T = StillUnitLoop::kT;
+  const LoopResult r = rig.run();
   EXPECT_EQ(r.reason, StopReason::kGuard);
   EXPECT_EQ(r.slot, 11);
   // (s_tol prints as the double nearest 0.5 * 0.05 * 0.1, which may carry trailing digits.)
@@ -125,25 +146,13 @@ TEST(StallRule, SupervisorLeavesAMovingUnitAlone) {
 // on-time cycles later, not at slot 11 as without the overrun.
 TEST(StallRule, AnOverrunRestartsTheWindow) {
   using namespace std::chrono_literals;
-  const double T = 0.01;
-  FakeClock clock;
-  hw::testing::ProbeDevice unit("pan_tilt", {model::PortSpec::vector("rate_command", 2, "rad/s")},
-                                {model::PortSpec::vector("angle", 2, "rad")});
-  unit.hook = [&](long long n) {
-    if (n == 5) clock.advance(35ms);
+  StillUnitLoop rig;
+  const double T = StillUnitLoop::kT;
+  rig.unit.hook = [&](long long n) {
+    if (n == 5) rig.clock.advance(35ms);
   };
-  const std::array<double, 2> rate{0.5, 0.0};
-  LoopConfig c;
-  c.period = T;
-  c.watchdog_thread = false;
-  FixedRateLoop loop(testing::constant_rate(T, &rate), {&unit}, clock, c);
-  const AxisLimits l{-1.0, 1.0, 2.0, 100.0};
-  SafetyConfig sc = SafetyConfig::for_pan_tilt("pan_tilt", CommandKind::kVelocity, l, l);
-  sc.stall = kParams;
-  loop.add_filter(std::make_unique<SafetySupervisor>(sc));
-  loop.configure();
-  loop.activate();
-  const LoopResult r = loop.run(1000);
+  const LoopResult r = rig.run();
+  const ProbeDevice& unit = rig.unit;
   EXPECT_EQ(r.reason, StopReason::kGuard);
   ASSERT_GE(unit.reads_t.size(), 7u);
   const double resumed = unit.reads_t[6];
