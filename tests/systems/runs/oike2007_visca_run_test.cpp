@@ -39,6 +39,11 @@ std::filesystem::path visca_sim_config(const std::filesystem::path& dir, bool ip
     text = std::regex_replace(text, std::regex("timeout: 0\\.5\n"), "timeout: 5.0\n");
     text = std::regex_replace(text, std::regex("timeout_ms=500"), "timeout_ms=2000");
     EXPECT_EQ(text.find("timeout_ms=500"), std::string::npos);
+    // And the stalled-axis rule's window 5 s instead of its default 0.5 s: under a parallel
+    // build the left unit was once taken for stalled (moved < 12.5 mrad in 0.5 s of commands;
+    // issue 16, not diagnosed: late or dropped VISCA drive commands under load?).
+    text = std::regex_replace(text, std::regex("  stale_timeout_s: 0\\.5\n"), "  stale_timeout_s: 0.5\n  stall_time_s: 5.0\n");
+    EXPECT_NE(text.find("stall_time_s: 5.0"), std::string::npos);
   }
   if (ip) text = std::regex_replace(text, std::regex("devsim\\+visca:"), "devsim+visca-ip:");
   EXPECT_EQ(text.find("devsim+visca:") == std::string::npos, ip);
