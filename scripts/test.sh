@@ -42,8 +42,11 @@ if [ "${SACCADE_SLURM:-0}" = "1" ]; then
 fi
 
 # ---- sanitizer stage ------------------------------------------------------------------------
-# Reserve for the instrumented suite (measured ~6 min on 2 cores) and the fuzz stage.
+# Reserve for the instrumented suite (measured ~6 min on 2 cores) and the fuzz stage; the
+# instrumented suite stops early enough to leave the fuzz stage (12 targets x 20 s) its time.
 suite_reserve=900
+fuzz_reserve=420
+if [ "${SACCADE_SKIP_FUZZ:-0}" = "1" ]; then fuzz_reserve=120; fi
 if [ "${SACCADE_SKIP_SANITIZERS:-0}" = "1" ]; then
   echo "saccade test: sanitizer stage skipped (SACCADE_SKIP_SANITIZERS=1)"
 elif [ "$(left)" -le $((suite_reserve + 120)) ]; then
@@ -64,7 +67,7 @@ else
     # LeakSanitizer would report as leaks; ASan still catches use-after-free and overflows.
     status=0
     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      timeout $(( $(left) - 120 )) \
+      timeout $(( $(left) - fuzz_reserve )) \
       ctest --test-dir build-sanitize -j "$jobs" --output-on-failure --timeout 1800 -LE consumer \
       > build-sanitize/ctest.log 2>&1 || status=$?
     failed=$(grep -E "\(Failed\)|\(Subprocess aborted\)|\(Timeout\)|\*\*\*Exception" build-sanitize/ctest.log || true)
