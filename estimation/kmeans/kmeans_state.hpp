@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 
 #include <Eigen/Core>
 
@@ -23,6 +24,16 @@ inline constexpr int kMaxInteriorCentres = 16;
 /// right along a row, y down along a column, pixel centres at integer coordinates.
 using Feature = Eigen::Matrix<double, 5, 1>;
 
+/// N zero features. Eigen leaves a default-constructed matrix uninitialised, and `std::array{}`
+/// does not zero it, so the unused entries of a state would carry indeterminate bits into its
+/// packed discrete state (and make two runs of the same config differ).
+template <std::size_t N>
+[[nodiscard]] std::array<Feature, N> zero_features() {
+  std::array<Feature, N> features;
+  features.fill(Feature::Zero());
+  return features;
+}
+
 /// The variable search ellipse (eq. 5): {y : (y - c)^T Sigma^-1 (y - c) <= J}.
 struct SearchEllipse {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();           ///< c, px (eq. 8)
@@ -33,13 +44,15 @@ struct SearchEllipse {
 struct KMeansTrackerState {
   int n_target = 0;      ///< n, number of valid entries of target (1..kMaxTargetCentres)
   int m_non_target = 0;  ///< m, number of valid entries of non_target (0 before the first step)
-  std::array<Feature, kMaxTargetCentres> target{};         ///< f_T(i), eq. (1)
-  std::array<Feature, kMaxNonTargetCentres> non_target{};  ///< f_N(j) of the last frame, eq. (2)
+  /// f_T(i), eq. (1)
+  std::array<Feature, kMaxTargetCentres> target = zero_features<kMaxTargetCentres>();
+  /// f_N(j) of the last frame, eq. (2)
+  std::array<Feature, kMaxNonTargetCentres> non_target = zero_features<kMaxNonTargetCentres>();
   /// Number of valid entries of interior (0 when KMeansTrackerParams::interior_sectors = 0).
   int m_interior = 0;
   /// Interior non-target centres for the next frame: the mean feature of the last frame's
   /// non-target pixels in each angular sector of the search ellipse (not in the paper).
-  std::array<Feature, kMaxInteriorCentres> interior{};
+  std::array<Feature, kMaxInteriorCentres> interior = zero_features<kMaxInteriorCentres>();
   SearchEllipse ellipse;        ///< search area for the next frame (and c, the target centre)
   int target_pixels = 0;        ///< e of the last frame: target pixels inside the ellipse
   int ellipse_pixels = 0;       ///< C of the last frame: pixels inside the ellipse

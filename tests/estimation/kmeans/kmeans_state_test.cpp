@@ -1,6 +1,9 @@
 // Tests of the tracker state's fixed-length packing and of the external ellipse-centre shift.
 #include "estimation/kmeans/kmeans_state.hpp"
 
+#include <cstring>
+#include <limits>
+#include <new>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -33,6 +36,24 @@ KMeansTrackerState sample_state() {
 TEST(KMeansTrackerState, PackedSizeIsFixed) {
   EXPECT_EQ(KMeansTrackerState::kPackedSize, 10 + 5 * 8 + 5 * 64 + 1 + 5 * 16);
   EXPECT_EQ(KMeansTrackerState{}.pack().size(), KMeansTrackerState::kPackedSize);
+}
+
+// A state built where memory held other bits packs to the same vector as one built anywhere:
+// the unused centre slots are zeros, not whatever the storage held (two runs of one config
+// must carry the same discrete state, issue 11).
+TEST(KMeansTrackerState, DefaultStatePacksToTheSameVectorWhateverTheStorageHeld) {
+  alignas(KMeansTrackerState) unsigned char storage[sizeof(KMeansTrackerState)];
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i + sizeof(double) <= sizeof storage; i += sizeof(double)) {
+    std::memcpy(storage + i, &nan, sizeof(double));
+  }
+  const auto* state = new (storage) KMeansTrackerState;
+  const Eigen::VectorXd v = state->pack();
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(KMeansTrackerState::kPackedSize);
+  expected[4] = 1.0;  // Sigma = I
+  expected[6] = 1.0;
+  EXPECT_EQ(v, expected);
+  state->~KMeansTrackerState();
 }
 
 TEST(KMeansTrackerState, PackUnpackRoundTrip) {
