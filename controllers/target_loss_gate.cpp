@@ -129,9 +129,12 @@ bool TargetLossGate::bad(const model::InputPorts& u) const {
 
 void TargetLossGate::step(double t, const Eigen::VectorXd& x, const model::InputPorts& u,
                           Eigen::Ref<Eigen::VectorXd> n) const {
-  const double T = p_.period;
   const bool velocity = p_.command == TargetLossParams::Command::kVelocity;
   const bool was_lost = x[kLost] != 0.0, history = x[kHistory] != 0.0;
+  // The time since the previous sample in whole periods (exactly T in simulation; k T after a
+  // loop skipped k - 1 periods), see the header.
+  const double elapsed_periods = history ? std::max(1.0, std::round((t - x[kLastTime]) / p_.period)) : 1.0;
+  const double T = p_.period * elapsed_periods;
   const bool is_bad = p_.enabled && bad(u);
   n = x;
   n[kBadRun] = is_bad ? x[kBadRun] + 1.0 : 0.0;
@@ -162,7 +165,7 @@ void TargetLossGate::step(double t, const Eigen::VectorXd& x, const model::Input
       }
       goal = std::clamp(goal, l.position_min, l.position_max);
       const double e = goal - (velocity ? angles[i] : out_prev);
-      desired = std::copysign(std::min(l.velocity_max, braking_velocity(std::abs(e), l.acceleration_max, T)), e);
+      desired = std::copysign(std::min(l.velocity_max, braking_velocity(std::abs(e), l.acceleration_max, p_.period)), e);
     }
     const double from = std::clamp(rate_prev, -l.velocity_max, l.velocity_max);
     const double step = l.acceleration_max * T;
@@ -171,6 +174,7 @@ void TargetLossGate::step(double t, const Eigen::VectorXd& x, const model::Input
     n[kOutPan + i] = velocity ? rate : out_prev + rate * T;
   }
   n[kHistory] = 1.0;
+  n[kLastTime] = t;
 }
 
 void TargetLossGate::update(double t, const model::BlockState& x, const model::InputPorts& u,

@@ -21,9 +21,12 @@
 // target was lost, A = search amplitude, P = search period), and the output is
 //   velocity commands:  u_k = r_k                 (p_k = the measured angle)
 //   position commands:  u_k = u_{k-1} + r_k T     (p_k = u_{k-1}, the reference itself)
-// r_{k-1} is the previous output rate (velocity: u_{k-1}; position: (u_{k-1} - u_{k-2}) / T,
+// r_{k-1} is the previous output rate (velocity: u_{k-1}; position: (u_{k-1} - u_{k-2}) / dt,
 // clamped to +-v_max), so the command comes to rest from where it was at a_max, never faster,
-// and a target position is approached without overshoot.
+// and a target position is approached without overshoot. T in the ramp, the position step and
+// the rate is the time since the previous sample, dt = T round((t_k - t_{k-1}) / T): one period
+// in simulation, several after a fixed-rate loop skipped periods (an overrun), so neither the
+// rate nor the reference's advance assumes a sample that never ran.
 //
 // | port        | dir | size | unit          |                                            |
 // |-------------|-----|------|---------------|--------------------------------------------|
@@ -104,7 +107,7 @@ class TargetLossGate final : public model::Block {
   /// Discrete-state layout (for tests and logs).
   enum State : int {
     kLost = 0, kBadRun, kGoodRun, kOutPan, kOutTilt, kRatePan, kRateTilt, kLostTime, kAnchorPan, kAnchorTilt,
-    kHistory, kStateSize
+    kHistory, kLastTime, kStateSize
   };
 
  private:

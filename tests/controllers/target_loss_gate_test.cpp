@@ -60,6 +60,8 @@ class Stepper {
     ++k_;
     return {out_[0].vector[0], out_[0].vector[1], out_[1].vector[0]};
   }
+  /// Leaves out the next n samples, as a fixed-rate loop does after an overrun.
+  void skip(int n) { k_ += n; }
 
  private:
   const TargetLossGate& g_;
@@ -214,6 +216,38 @@ TEST(TargetLossGate, PositionCommandComesToRestFromItsRate) {
     EXPECT_NEAR(y[0], w, 1e-12);
     EXPECT_NEAR(y[1], 0.0, 1e-12);
   }
+}
+
+// After skipped periods the rate is the change over the time that passed, and the ramp and the
+// reference's advance use that time too: nothing assumes the samples that never ran.
+TEST(TargetLossGate, SkippedPeriodsCountInTheRateTheRampAndThePositionStep) {
+  TargetLossParams p = velocity_params();
+  p.command = TargetLossParams::Command::kPosition;
+  p.status_size = 0;
+  p.reliability_size = 0;
+  p.valid_size = 1;
+  p.lost_cycles = 1;
+  const TargetLossGate g(p);
+  Stepper s(g);
+  s.set("valid", {1.0});
+  // A reference moving at 0.5 rad/s: 0.00, 0.05, 0.10 at k = 0, 1, 2; k = 3, 4 skipped; 0.25 at k = 5.
+  for (int k = 0; k < 3; ++k) {
+    s.set("command", {0.05 * k, 0.0});
+    s.step();
+  }
+  s.skip(2);
+  s.set("command", {0.25, 0.0});
+  EXPECT_NEAR(s.step()[0], 0.25, 1e-15);
+  // Lost at k = 6: the rate is (0.25 - 0.10) / 3T = 0.5 rad/s (dividing by T would give 1.5,
+  // clamped to v_max = 1), ramped by a_max T = 0.2 to 0.3: the reference goes to 0.25 + 0.03.
+  s.set("valid", {0.0});
+  s.set("command", {5.0, 5.0});
+  EXPECT_NEAR(s.step()[0], 0.28, 1e-12);
+  // k = 7 skipped; at k = 8 two periods have passed: the ramp allows a_max 2T = 0.4, so the rate
+  // reaches 0 and the reference stays at 0.28 (one period's ramp would leave 0.1 rad/s: 0.29).
+  s.skip(1);
+  EXPECT_NEAR(s.step()[0], 0.28, 1e-12);
+  EXPECT_NEAR(s.step()[0], 0.28, 1e-12);
 }
 
 TEST(TargetLossGate, OutputAndUpdateComputeTheSameStep) {
