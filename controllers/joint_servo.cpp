@@ -122,6 +122,15 @@ void JointServo::output(double, const model::BlockState& x, const model::InputPo
   for (int j = 0; j < num_axes(); ++j) y[kVoltage][j] = step_axis(j, x, u).output;
 }
 
+void JointServo::output_and_update(double, const model::BlockState& x, const model::InputPorts& u,
+                                   model::OutputPorts& y, Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  for (int j = 0; j < num_axes(); ++j) {
+    const PidStep step = step_axis(j, x, u);
+    y[kVoltage][j] = step.output;
+    step.next.write(xd_next.segment(j * PidState::kSize, PidState::kSize));
+  }
+}
+
 bool JointServo::direct_feedthrough(int, int) const { return true; }
 
 }  // namespace saccade::controllers

@@ -80,6 +80,9 @@ class JointServo final : public model::Block {
   void update(double t, const model::BlockState& x, const model::InputPorts& u,
               Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   void output(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override;
+  /// One PID step per axis for the output and the next state.
+  void output_and_update(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y,
+                         Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   [[nodiscard]] bool direct_feedthrough(int input_port, int output_port) const override;
 
  private:

@@ -189,6 +189,13 @@ void PidBlock::output(double, const model::BlockState& x, const model::InputPort
   y[kCommand][0] = pid_step(params_, PidState::read(x.xd), u[kReference][0], u[kMeasurement][0]).output;
 }
 
+void PidBlock::output_and_update(double, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y,
+                                 Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  const PidStep step = pid_step(params_, PidState::read(x.xd), u[kReference][0], u[kMeasurement][0]);
+  y[kCommand][0] = step.output;
+  step.next.write(xd_next);
+}
+
 bool PidBlock::direct_feedthrough(int, int) const { return true; }
 
 }  // namespace saccade::controllers

@@ -119,6 +119,16 @@ void TargetFilterBlock::output(double /*t*/, const model::BlockState& x, const m
                                model::OutputPorts& y) const {
   Eigen::Matrix<double, kStateSize, 1> next;
   step(x.xd, u, next);
+  write_outputs(next, y);
+}
+
+void TargetFilterBlock::output_and_update(double /*t*/, const model::BlockState& x, const model::InputPorts& u,
+                                          model::OutputPorts& y, Eigen::Ref<Eigen::VectorXd> xd_next) const {
+  step(x.xd, u, xd_next);
+  write_outputs(xd_next, y);
+}
+
+void TargetFilterBlock::write_outputs(const Eigen::Ref<const Eigen::VectorXd>& next, model::OutputPorts& y) const {
   const bool valid = next[15] > 0.5;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < 3; ++i) {

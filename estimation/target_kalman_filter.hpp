@@ -105,9 +105,14 @@ class TargetFilterBlock final : public model::Block {
   void update(double t, const model::BlockState& x, const model::InputPorts& u,
               Eigen::Ref<Eigen::VectorXd> xd_next) const override;
   void output(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y) const override;
+  /// One filter step (prediction and correction) for the output and the next state.
+  void output_and_update(double t, const model::BlockState& x, const model::InputPorts& u, model::OutputPorts& y,
+                         Eigen::Ref<Eigen::VectorXd> xd_next) const override;
 
  private:
   void step(const Eigen::VectorXd& xd, const model::InputPorts& u, Eigen::Ref<Eigen::VectorXd> next) const;
+  /// The outputs (estimate, velocity, prediction, valid) from the step's next state.
+  void write_outputs(const Eigen::Ref<const Eigen::VectorXd>& next, model::OutputPorts& y) const;
   TargetFilterParams params_;
 };
 

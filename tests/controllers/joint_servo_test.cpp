@@ -17,6 +17,7 @@
 #include "model/plants/pan_tilt_platform.hpp"
 #include "model/recorder.hpp"
 #include "model/simulator.hpp"
+#include "tests/support/one_step_check.hpp"
 
 namespace saccade::controllers {
 namespace {
@@ -277,6 +278,19 @@ TEST(JointServo, FeedForwardFollowsARampWithOnlyTheFrictionDeadBand) {
   const double kff = feed_forward_gain_for(m, JointServoAxis{});
   EXPECT_NEAR(ramp_error(kff, w), dead_band, 2e-6);
   EXPECT_NEAR(ramp_error(0.0, w), kff * w / kp + dead_band, 2e-6);  // 8.42e-3 rad without it
+}
+
+// One step per axis gives what output() then update() give, the velocity input included.
+TEST(JointServo, OneStepEqualsOutputThenUpdate) {
+  JointServoAxis a;
+  a.velocity_gain = 0.5;
+  const JointServo servo({a, JointServoAxis{}});
+  std::vector<std::vector<Eigen::VectorXd>> inputs;
+  for (int k = 0; k < 8; ++k) {
+    inputs.push_back({Eigen::Vector2d(0.01 * k, -0.02), Eigen::Vector2d(0.004 * k, 0.001 * k),
+                      Eigen::Vector2d(0.3, -0.1 * k)});
+  }
+  test_support::expect_one_step_equals_output_then_update(servo, inputs, a.pid.period);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "model/diagram_builder.hpp"
 #include "model/recorder.hpp"
 #include "model/simulator.hpp"
+#include "tests/support/one_step_check.hpp"
 
 namespace saccade::controllers {
 namespace {
@@ -319,6 +320,15 @@ TEST(PidParams, YamlReadsModesAndNamesBadKeys) {
   EXPECT_NE(error("anti_windup: back_calculation\n").find(": tracking_time: "), std::string::npos);
   EXPECT_NE(error("kp: high\n").find("pid.yaml: kp: must be a number"), std::string::npos);
   EXPECT_NE(error("kq: 1\n").find("pid.yaml: kq: unknown key"), std::string::npos);
+}
+
+// The block's single step gives what output() then update() give: the saturation case's errors,
+// anti-windup included.
+TEST(PidBlock, OneStepEqualsOutputThenUpdate) {
+  const PidBlock block(saturation_case(AntiWindup::kBackCalculation));
+  std::vector<std::vector<Eigen::VectorXd>> inputs;
+  for (double e : kErrors) inputs.push_back({Eigen::VectorXd::Constant(1, e), Eigen::VectorXd::Zero(1)});
+  test_support::expect_one_step_equals_output_then_update(block, inputs, 0.1);
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 #include <numbers>
 #include <string>
 
+#include "tests/support/one_step_check.hpp"
+
 namespace saccade::estimation {
 namespace {
 
@@ -204,6 +206,18 @@ TEST(TargetKalmanFilter, RejectsBadParameters) {
   p = TargetFilterParams{};
   p.noise[2].sigma_r = 0.0;
   EXPECT_THROW(TargetFilterBlock{p}, std::invalid_argument);
+}
+
+// One filter step gives what output() then update() give: before the first measurement (NaN
+// outputs), while measured, and coasting on an invalid one.
+TEST(TargetKalmanFilter, OneStepEqualsOutputThenUpdate) {
+  const TargetFilterBlock b(TargetFilterParams{});
+  std::vector<std::vector<Eigen::VectorXd>> inputs;
+  for (int k = 0; k < 10; ++k) {
+    const bool valid = k != 0 && k != 6;
+    inputs.push_back({Eigen::Vector3d(0.01 * k, -0.002 * k, 0.4), Eigen::VectorXd::Constant(1, valid ? 1.0 : 0.0)});
+  }
+  test_support::expect_one_step_equals_output_then_update(b, inputs, TargetFilterParams{}.period);
 }
 
 }  // namespace
