@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
+
 namespace saccade::controllers {
 
 PidParams JointServoAxis::default_pid() {
@@ -33,19 +35,19 @@ PidParams JointServoAxis::default_pid() {
 void JointServoAxis::validate() const {
   try {
     pid.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("JointServoAxis.pid: {}", e.what()));
+  } catch (const model::FieldError& e) {
+    throw e.within("JointServoAxis", "pid");
   }
   if (pid.input_unit != "rad" || pid.output_unit != "V") {
-    throw std::invalid_argument(fmt::format("JointServoAxis.pid units must be rad -> V (got {} -> {})",
-                                            pid.input_unit, pid.output_unit));
+    throw model::FieldError("JointServoAxis", "pid.input_unit",
+                            fmt::format("and output_unit must be rad -> V (got {} -> {})", pid.input_unit, pid.output_unit));
   }
   if (!(std::isfinite(velocity_gain) && velocity_gain >= 0.0)) {
-    throw std::invalid_argument(fmt::format("JointServoAxis.velocity_gain must be finite and >= 0 (got {})", velocity_gain));
+    throw model::FieldError("JointServoAxis", "velocity_gain", fmt::format("must be finite and >= 0 (got {})", velocity_gain));
   }
   if (!(std::isfinite(feed_forward_gain) && feed_forward_gain >= 0.0)) {
-    throw std::invalid_argument(
-        fmt::format("JointServoAxis.feed_forward_gain must be finite and >= 0 (got {})", feed_forward_gain));
+    throw model::FieldError("JointServoAxis", "feed_forward_gain",
+                            fmt::format("must be finite and >= 0 (got {})", feed_forward_gain));
   }
 }
 

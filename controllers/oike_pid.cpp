@@ -8,13 +8,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
 #include "model/optics/pan_tilt_kinematics.hpp"
 
 namespace saccade::controllers {
 
 void OikePidParams::validate() const {
   auto bad = [](const char* field, const char* what) {
-    throw std::invalid_argument(fmt::format("Oike PID: {} {}", field, what));
+    throw model::FieldError("OikePidParams", field, what);
   };
   if (!std::isfinite(kp)) bad("kp", "must be finite");
   if (!std::isfinite(ki)) bad("ki", "must be finite");

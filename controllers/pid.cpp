@@ -9,6 +9,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
+
 namespace saccade::controllers {
 
 AntiWindup anti_windup_from_string(const std::string& text) {
@@ -63,7 +65,7 @@ std::optional<Problem> first_problem(const PidParams& p) {
 
 void PidParams::validate() const {
   if (const auto problem = first_problem(*this)) {
-    throw std::invalid_argument(fmt::format("PidParams.{} {}", problem->field, problem->what));
+    throw model::FieldError("PidParams", problem->field, problem->what);
   }
 }
 

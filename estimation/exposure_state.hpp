@@ -2,8 +2,9 @@
 // frames arrive late: a frame handed to a cycle was stamped `age = now - stamp` before the unit
 // was read (a camera delivers late, a camera set reuses a frame), so the unit's angles and rate
 // at the read are not the ones the frame saw. Two blocks, used by the Oike et al. hardware run
-// (systems/runs/oike2007_run.cpp, docs/oike-hardware-run.md); in simulation the render block
-// and the controller see the plant at the same instant and need neither.
+// (systems/runs/oike2007_run.cpp, docs/oike-hardware-run.md) and by its simulation
+// (systems/oike2007/oike_system.cpp, where the stamp is the exposure's middle), so both take
+// eq. (14)'s v_cam over the same interval as eq. (15)'s v_Robj.
 //
 // ExposureAngles, first order in the measured rate:
 //   angles = angle - rate * max(now - stamp, 0)

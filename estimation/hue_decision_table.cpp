@@ -52,15 +52,4 @@ HueDecisionTable::HueDecisionTable(const HueThresholds& t) {
   }
 }
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void HueDecisionTable::accepts_many(const std::int32_t* r, const std::int32_t* g,
-                                    const std::int32_t* b, int n,
-                                    std::uint8_t* out) const noexcept {
-  for (int i = 0; i < n; ++i) {
-    out[i] = static_cast<std::uint8_t>(accepts(r[i], g[i], b[i]));
-  }
-}
-
 }  // namespace saccade::estimation

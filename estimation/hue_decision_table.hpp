@@ -49,10 +49,6 @@ class HueDecisionTable {
   /// none, the chroma cannot exceed mx).
   int chroma_min(int mx) const noexcept { return d_min_[static_cast<std::size_t>(mx)]; }
 
-  /// accepts() on n colours given as three channel arrays; out[i] = 0 or 1 (branch-free loop).
-  void accepts_many(const std::int32_t* r, const std::int32_t* g, const std::int32_t* b, int n,
-                    std::uint8_t* out) const noexcept;
-
  private:
   int v_min_ = 256;
   std::array<std::int32_t, 256> d_min_{};

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -56,6 +57,7 @@ struct ViewServer::Impl {
   httplib::Server server;
   std::thread thread;
   std::atomic<bool> stopping{false};
+  std::atomic<bool> listen_returned{false};  // the listening thread is past listen_after_bind()
   std::atomic<int> streams{0};
 
   explicit Impl(ViewContent& c) : content(c) {}
@@ -159,6 +161,7 @@ ViewServer::ViewServer(const LiveViewOptions& options, ViewContent& content) : i
   impl_->thread = std::thread([this] {
     lower_thread_priority();
     impl_->server.listen_after_bind();
+    impl_->listen_returned.store(true);
   });
 }
 
@@ -166,6 +169,13 @@ ViewServer::~ViewServer() { stop(); }
 
 void ViewServer::stop() {
   impl_->stopping.store(true);
+  // httplib's stop() acts only on a server that is already listening: stopped before the
+  // listening thread got into listen_after_bind(), the server would listen for ever and the join
+  // below would hang. That happened under ASan, to a test that stopped the view at once, and it
+  // would to a run failing right after its view started. So wait until it listens (or gave up).
+  while (!impl_->server.is_running() && !impl_->listen_returned.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   impl_->server.stop();
   if (impl_->thread.joinable()) impl_->thread.join();
 }

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "hw/camera/camera_set_device.hpp"
@@ -33,6 +34,15 @@ void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode&
   node.fail(key, fmt::format("names the real device '{}': --clock lockstep runs simulated devices only "
                              "(devsim+dynamixel:, devsim+ptu:, devsim+visca:, devsim+visca-ip:)",
                              uri));
+}
+
+std::string run_unit_uri(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
+                             const std::string& uri) {
+  require_simulated_pan_tilt(clock, node, key, uri);  // in lockstep: a devsim+ URI
+  if (clock != RunClock::kLockstep) return uri;
+  if (uri.find("timeout_ms=") != std::string::npos) return uri;
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(LockstepClock::kSettleTimeout).count();
+  return uri + (uri.find('?') == std::string::npos ? "?" : "&") + fmt::format("timeout_ms={}", ms);
 }
 
 void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& root, const std::vector<std::string>& names,

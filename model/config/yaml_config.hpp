@@ -26,6 +26,8 @@
 #include <utility>
 #include <vector>
 
+#include "model/field_error.hpp"
+
 namespace saccade::model::config {
 
 /// The one shape of a config or data error: "FILE: dotted.key: message", or "FILE: message"
@@ -161,7 +163,8 @@ class ConfigNode {
   /// `make()`, with what it throws on refusing values read from this node reported as
   /// ConfigError "<file>: <path.key>: <what>": a plant's, controller's or block's constructor
   /// throwing std::invalid_argument("kp must be > 0"), or a file it opens failing. The user
-  /// learns which file and key to fix. A ConfigError from a read inside `make` passes unchanged.
+  /// learns which file and key to fix. A FieldError names its field, reported as the key below
+  /// this node. A ConfigError from a read inside `make` passes unchanged.
   /// `key` empty names this node itself.
   template <class Make>
   auto build(std::string_view key, Make&& make) const -> decltype(make()) {
@@ -169,6 +172,8 @@ class ConfigNode {
       return make();
     } catch (const ConfigError&) {
       throw;
+    } catch (const FieldError& e) {
+      fail(key.empty() ? e.field() : std::string(key) + "." + e.field(), e.message());
     } catch (const std::invalid_argument& e) {
       fail(key, e.what());
     } catch (const std::runtime_error& e) {

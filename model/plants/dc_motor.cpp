@@ -8,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
+
 namespace saccade::model::plants {
 
 namespace {
@@ -46,7 +48,7 @@ std::optional<Problem> first_problem(const DcMotorParams& p) {
 
 void DcMotorParams::validate() const {
   if (const auto problem = first_problem(*this)) {
-    throw std::invalid_argument(fmt::format("DcMotorParams.{} {}", problem->field, problem->what));
+    throw FieldError("DcMotorParams", problem->field, problem->what);
   }
 }
 

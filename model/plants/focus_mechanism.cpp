@@ -8,11 +8,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
+
 namespace saccade::model::plants {
 
 void FocusMechanismParams::validate() const {
   auto bad = [](const char* field, const char* what) {
-    throw std::invalid_argument(fmt::format("focus mechanism: {} {}", field, what));
+    throw FieldError("FocusMechanismParams", field, what);
   };
   if (!(std::isfinite(near_distance) && near_distance > 0.0)) bad("near_distance", "must be > 0");
   if (!(std::isfinite(far_distance) && far_distance > near_distance)) bad("far_distance", "must be > near_distance");

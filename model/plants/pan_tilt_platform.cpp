@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/field_error.hpp"
+
 namespace saccade::model::plants {
 
 DcMotorParams PanTiltParams::default_pan_motor() {
@@ -25,15 +27,13 @@ namespace {
 void rethrow_prefixed(const DcMotorParams& m, const char* axis) {
   try {
     m.validate();
-  } catch (const std::invalid_argument& e) {
-    // "DcMotorParams.x ..." becomes "PanTiltParams.pan.x ..." so the message names the axis.
-    const std::string message = e.what();
-    throw std::invalid_argument(fmt::format("PanTiltParams.{}.{}", axis, message.substr(message.find('.') + 1)));
+  } catch (const FieldError& e) {
+    throw e.within("PanTiltParams", axis);  // the motor's "x" is the platform's "pan.x"
   }
 }
 
 void require(bool ok, const char* field, const char* what, double value) {
-  if (!ok) throw std::invalid_argument(fmt::format("PanTiltParams.{} must be {} (got {})", field, what, value));
+  if (!ok) throw FieldError("PanTiltParams", field, fmt::format("must be {} (got {})", what, value));
 }
 }  // namespace
 

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
+
 namespace saccade::model::plants {
 
 namespace {
 void require(bool ok, const char* field, const char* what) {
-  if (!ok) throw std::invalid_argument(fmt::format("PTU velocity unit: {} {}", field, what));
+  if (!ok) throw FieldError("PtuVelocityUnitParams", field, what);
 }
 }  // namespace
 
@@ -22,9 +24,9 @@ int PtuVelocityUnitParams::delay_slots() const {
   const double n = latency / delay_step;
   const double rounded = std::round(n);
   if (std::abs(n - rounded) > 1e-9 * std::max(1.0, n)) {
-    throw std::invalid_argument(fmt::format(
-        "PTU velocity unit: latency {} s is not a whole number of delay_step {} s (a delay line models it exactly "
-        "only on its grid)", latency, delay_step));
+    throw FieldError("PtuVelocityUnitParams", "latency",
+                     fmt::format("{} s is not a whole number of delay_step {} s (a delay line models it exactly "
+                                 "only on its grid)", latency, delay_step));
   }
   return static_cast<int>(rounded);
 }

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/field_error.hpp"
+
 namespace saccade::model::plants {
 
 void ZoomLensParams::validate() const {
   auto bad = [](const char* field, const char* what) {
-    throw std::invalid_argument(fmt::format("zoom lens: {} {}", field, what));
+    throw FieldError("ZoomLensParams", field, what);
   };
   if (!(std::isfinite(min_focal_length) && min_focal_length > 0.0)) bad("min_focal_length", "must be > 0");
   if (!(std::isfinite(max_focal_length) && max_focal_length > min_focal_length)) {

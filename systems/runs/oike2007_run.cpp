@@ -258,7 +258,8 @@ class Oike2007Run final : public LoopRun {
       const ConfigNode p = root.child("pan_tilt");
       for (int i = 0; i < 2; ++i) {
         pan_tilt_[static_cast<size_t>(i)] = p.get<std::string>(kSide[static_cast<size_t>(i)]);
-        hw::require_simulated_pan_tilt(clock_, p, kSide[static_cast<size_t>(i)], pan_tilt_[static_cast<size_t>(i)]);
+        pan_tilt_[static_cast<size_t>(i)] =
+            hw::run_unit_uri(clock_, p, kSide[static_cast<size_t>(i)], pan_tilt_[static_cast<size_t>(i)]);
       }
     }
     if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);

@@ -31,8 +31,7 @@ std::optional<OikeZoomFocus> OikeZoomFocus::from_yaml(const model::config::Confi
   z.initial_zoom_ = truth.zoom_for_focal_length(system.zoom.initial_focal_length);
   z.initial_focus_ = system.focus.initial_position;
   for (size_t i = 0; i < 2; ++i) {
-    z.uris_[i] = node->get<std::string>(kSide[i]);
-    hw::require_simulated_pan_tilt(clock, *node, kSide[i], z.uris_[i]);
+    z.uris_[i] = hw::run_unit_uri(clock, *node, kSide[i], node->get<std::string>(kSide[i]));
     try {
       (void)hw::make_zoom_focus(z.uris_[i], fmt::format("lens_{}", kSide[i]), z.map_);
     } catch (const std::invalid_argument& e) {

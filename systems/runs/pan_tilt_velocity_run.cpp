@@ -114,7 +114,7 @@ class PanTiltVelocityRun final : public LoopRun {
     } catch (const std::invalid_argument& e) {
       root.fail("device", e.what());
     }
-    hw::require_simulated_pan_tilt(clock_, root, "device", uri_);
+    uri_ = hw::run_unit_uri(clock_, root, "device", uri_);
   }
 
   std::shared_ptr<const model::Diagram> diagram() const override {

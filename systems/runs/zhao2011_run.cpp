@@ -216,7 +216,7 @@ class Zhao2011Run final : public LoopRun {
         uris.push_back(c.uri);
       }
       hw::require_simulated_cameras(clock_, root, names, uris);
-      hw::require_simulated_pan_tilt(clock_, root, "pan_tilt", pan_tilt_);
+      pan_tilt_ = hw::run_unit_uri(clock_, root, "pan_tilt", pan_tilt_);
     }
     if (const auto w = root.optional_child("world")) {
       world_ = WorldConfig::from_yaml(*w);

@@ -108,7 +108,10 @@ TEST(Cli, RunWritesLogStatsAndSummary) {
 TEST(Cli, ReplayReproducesTheLoggedCommands) {
   const auto out = saccade::test_support::scratch_root() / "saccade_cli_replay";
   const std::string config = std::string(SACCADE_SOURCE_DIR) + "/configs/run/pan_step_sim.yaml";
-  ASSERT_EQ(run("run " + config + " --duration 0.3 --out " + out.string()).exit_code, 0);
+  // In lockstep: the run is a function of its config, not of the machine's load (on the wall
+  // clock under ASan on a loaded machine it once exited 2).
+  const CommandResult ran = run("run " + config + " --clock lockstep --duration 0.3 --out " + out.string());
+  ASSERT_EQ(ran.exit_code, 0) << ran.output;
   const auto replayed = out / "replay.csv";
   const CommandResult r = run("replay " + (out / "run.log").string() + " --config " + config + " --out " + replayed.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -92,7 +92,7 @@ TEST(JointServo, BadParametersNameTheField) {
   JointServoAxis a;
   a.pid.kp = -1.0;
   EXPECT_NE(rejection({JointServoAxis{}, a}).find("axis 1"), std::string::npos);
-  EXPECT_NE(rejection({a}).find("PidParams.kp"), std::string::npos);
+  EXPECT_NE(rejection({a}).find("JointServoAxis.pid.kp"), std::string::npos);  // the PID's field, within the axis
   a = {};
   a.velocity_gain = -0.1;
   EXPECT_NE(rejection({a}).find("velocity_gain"), std::string::npos);
@@ -101,7 +101,7 @@ TEST(JointServo, BadParametersNameTheField) {
   EXPECT_NE(rejection({JointServoAxis{}, a}).find("pid.period"), std::string::npos);
   a = {};
   a.pid.input_unit = "deg";
-  EXPECT_NE(rejection({a}).find("units"), std::string::npos);
+  EXPECT_NE(rejection({a}).find("pid.input_unit and output_unit must be rad -> V (got deg -> V)"), std::string::npos);
   EXPECT_NE(rejection({}).find("at least one axis"), std::string::npos);
 }
 

@@ -46,19 +46,6 @@ TEST(HueDecisionTable, MatchesReferenceForWindowAcrossZero) {
   expect_matches_reference(HueThresholds{200.0, 180.0, 0.0, 0.0, kStandardHueOffsetDeg});
 }
 
-TEST(HueDecisionTable, ManyMatchesSingle) {
-  const HueDecisionTable table(zhao2011_red_flower_thresholds());
-  const std::int32_t r[4] = {200, 40, 210, 200};
-  const std::int32_t g[4] = {30, 160, 205, 80};
-  const std::int32_t b[4] = {40, 60, 40, 30};
-  std::uint8_t out[4] = {9, 9, 9, 9};
-  table.accepts_many(r, g, b, 4, out);
-  EXPECT_EQ(out[0], 1);
-  EXPECT_EQ(out[1], 0);
-  EXPECT_EQ(out[2], 0);
-  EXPECT_EQ(out[3], 1);
-}
-
 TEST(HueDecisionTable, RejectsInvalidThresholds) {
   HueThresholds t = zhao2011_red_flower_thresholds();
   t.hue_half_width_deg = -1.0;

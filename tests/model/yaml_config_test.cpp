@@ -65,6 +65,15 @@ TEST(YamlConfig, BuildReportsAConstructorsRefusalAgainstTheNode) {
             "axis.yaml: servo.kp: kp must be > 0");
   EXPECT_EQ(error_of([&] { servo.build([] { throw std::invalid_argument("PidParams.kp must be > 0"); }); }),
             "axis.yaml: servo: PidParams.kp must be > 0");
+  // A struct's refused field (model::FieldError) is reported as the key below the node, nested
+  // fields dotted: the user reads the key to fix, not the struct's name.
+  EXPECT_EQ(error_of([&] { servo.build([] { throw FieldError("PidParams", "kp", "must be > 0 (got -1)"); }); }),
+            "axis.yaml: servo.kp: must be > 0 (got -1)");
+  EXPECT_EQ(error_of([&] {
+              servo.build("pan", [] { throw FieldError("DcMotorParams", "resistance", "must be > 0").within("Axis", "motor"); });
+            }),
+            "axis.yaml: servo.pan.motor.resistance: must be > 0");
+  EXPECT_STREQ(FieldError("PidParams", "kp", "must be > 0").what(), "PidParams.kp must be > 0");
   EXPECT_EQ(error_of([&] { servo.build("trajectory", [] { throw std::runtime_error("t.csv: cannot open the file"); }); }),
             "axis.yaml: servo.trajectory: t.csv: cannot open the file");
   // A read inside that fails already names its own key and passes unchanged.

@@ -55,5 +55,25 @@ TEST(LoopViewObserver, PublishingEveryCycleDoesNotAllocate) {
   EXPECT_TRUE(hw::testing::eventually([&] { return view.view().images_encoded(0) > 0; }));
 }
 
+// A view stopped right after it started returns. httplib's stop() ignores a server that is not
+// yet listening, so a view destroyed at once used to listen for ever and its destructor hung
+// (seen under ASan, where the test above skips right after starting its view). A hang here
+// is ended by ctest's timeout.
+TEST(LoopViewObserver, AViewStoppedRightAfterItStartsReturns) {
+  hw::FakeClock clock;
+  testing::TestLoop t(clock);
+  testing::FakeViewSource source;
+  LiveViewOptions options;
+  options.port = 0;
+  t.loop.configure();
+  source.set_value_port(t.loop.diagram().output_locator("p.voltage"));
+  int stopped = 0;
+  for (int i = 0; i < 20; ++i) {
+    { LoopViewObserver view(options, "stop test", t.loop.devices(), t.loop.period(), source, nullptr); }
+    ++stopped;
+  }
+  EXPECT_EQ(stopped, 20);
+}
+
 }  // namespace
 }  // namespace saccade::view

@@ -35,7 +35,9 @@ cv::Mat decode(const std::vector<unsigned char>& png) { return cv::imdecode(png,
 cv::Mat element_screenshot(testing::HeadlessBrowser& b, const std::string& id) {
   const auto rect = b.evaluate("(() => { const r = document.getElementById('" + id +
                                "').getBoundingClientRect(); return {x: r.x, y: r.y, width: r.width, height: r.height, scale: 1}; })()");
-  if (rect.is_null() || rect["width"].get<double>() < 1.0) return {};
+  // Not laid out yet (an image not decoded has no height): nothing to capture, and the caller's
+  // eventually() asks again. (Chrome refuses a zero-height capture; seen on a loaded machine.)
+  if (rect.is_null() || rect["width"].get<double>() < 1.0 || rect["height"].get<double>() < 1.0) return {};
   return decode(b.screenshot(rect));
 }
 
@@ -133,13 +135,20 @@ TEST(ViewBrowser, TheScrubberOfARecordedRunMovesStateAndFrame) {
   EXPECT_EQ(state_text(browser), "tracking");
   EXPECT_TRUE(truthy(browser, kEveryPlotHasData));
   EXPECT_TRUE(truthy(browser, "document.querySelectorAll('#files img').length === 1"));
-  const cv::Scalar red = cv::mean(element_screenshot(browser, "camera-left"));
-  EXPECT_GT(red[2], 150.0);
-  EXPECT_LT(red[0], 100.0);
+  // The first frame is red (blue below 100, red above 150), once the image element is laid out.
+  EXPECT_TRUE(eventually([&] {
+    const cv::Mat shot = element_screenshot(browser, "camera-left");
+    if (shot.empty()) return false;
+    const cv::Scalar bgr = cv::mean(shot);
+    return bgr[2] > 150.0 && bgr[0] < 100.0;
+  }, kBound));
   const long long before = browser.evaluate("saccadeView.images.left");
   browser.evaluate("(() => { const s = document.getElementById('time'); s.value = 2.5; s.dispatchEvent(new Event('input')); })()");
   ASSERT_TRUE(eventually([&] { return state_text(browser) == "LOST" && browser.evaluate("saccadeView.images.left") > before; }, kBound));
-  ASSERT_TRUE(eventually([&] { return cv::mean(element_screenshot(browser, "camera-left"))[0] > 150.0; }, kBound));
+  ASSERT_TRUE(eventually([&] {
+    const cv::Mat shot = element_screenshot(browser, "camera-left");
+    return !shot.empty() && cv::mean(shot)[0] > 150.0;
+  }, kBound));
   view.interrupt();
   ASSERT_TRUE(eventually([&] { return view.exited(); }, kBound));
   EXPECT_EQ(view.exit_code(), 0) << view.output();

@@ -88,6 +88,7 @@ TEST(LockstepRun, SameConfigSameRunTwice) {
   const auto stats = nlohmann::json::parse(testing::read_text(dir / "a" / "loop_stats.json"));
   EXPECT_EQ(stats["clock"], "lockstep");
   EXPECT_EQ(stats["overruns"], 0);
+  EXPECT_EQ(stats["device_errors"], 0) << "no reply is late in lockstep, however loaded the machine";
   std::filesystem::remove_all(dir);
 }
 

@@ -24,6 +24,7 @@
 #include "systems/oike2007/oike_system.hpp"
 #include "systems/runs/loop_run.hpp"
 #include "run_test_support.hpp"
+#include "tests/support/instrumented_build.hpp"
 
 namespace saccade::systems {
 namespace {
@@ -63,6 +64,11 @@ TEST(Oike2007Run, ShippedConfigsLoad) {
 }
 
 TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease) {
+  if (test_support::kInstrumentedBuild) {
+    // Under ASan on the loaded 2-core machine the loop ran 9 cycles of 60 in 2 s (cycles of up to
+    // 0.73 s): the run cannot keep the doll, and this test is about a run that keeps up.
+    GTEST_SKIP() << "a wall-clock 30 Hz run against two renderers needs an uninstrumented build";
+  }
   const auto dir = scratch("sim");
   // The shipped config, on a copy of pendulum.yaml rendered without motion blur and defocus:
   // with them, two 640 x 480 renders per frame period do not keep up on a small loaded

@@ -46,13 +46,13 @@ std::string error_for(const std::string& from, const std::string& to, std::strin
 TEST(Zhao2011ConfigErrors, PlantRefusalNamesFileAndKey) {
   std::string file;
   const std::string e = error_for("", "platform:\n  head: {mass: -1}\n", file);
-  EXPECT_EQ(e, file + ": platform: PanTiltParams.head.mass must be finite and > 0 (got -1)");
+  EXPECT_EQ(e, file + ": platform.head.mass: must be finite and > 0 (got -1)");
 }
 
 TEST(Zhao2011ConfigErrors, ControllerRefusalNamesFileAndKey) {
   std::string file;
   const std::string e = error_for("velocity_gain: 0.0", "velocity_gain: -2.0", file);
-  EXPECT_EQ(e, file + ": servo.pan: JointServoAxis.velocity_gain must be finite and >= 0 (got -2)");
+  EXPECT_EQ(e, file + ": servo.pan.velocity_gain: must be finite and >= 0 (got -2)");
 }
 
 TEST(Zhao2011ConfigErrors, BlockRefusalNamesFileAndKey) {
