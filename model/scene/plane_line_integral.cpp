@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "model/scene/renderer.hpp"
+#include "model/scene/row_parallel.hpp"
 
 namespace saccade::model::scene {
 
@@ -184,7 +185,7 @@ Table<E> table_of(const cv::Mat& m, const PrefilteredPlaneTexture& t) {
 // one-piece test, indices and weights as the portable loop in integrate_plane, and the eight
 // prefix-sum loads as gathers from the three planes (one buffer; lane l reads the plane of
 // column c + l's filter). Writes m for one-piece pixels and 0 for the others, the segment ends
-// of every pixel, and general[c] = 1 where a seen pixel's segment crosses texture rows (the
+// of every pixel, and bit l of general[c / 8] where pixel c + l is seen and its segment crosses texture rows (the
 // caller takes those along segment_mean). n is a multiple of 8 (the buffers are padded).
 struct PlaneRow {
   const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
@@ -264,7 +265,7 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
     _mm256_storeu_ps(v1 + c, V1);
     const __m256 one_piece = _mm256_and_ps(_mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(V1, V0)), max_rows, _CMP_LT_OQ), seen);
     const int general_bits = _mm256_movemask_ps(_mm256_andnot_ps(one_piece, seen));
-    for (int l = 0; l < 8; ++l) general[c + l] = static_cast<std::uint8_t>((general_bits >> l) & 1);
+    general[c / 8] = static_cast<std::uint8_t>(general_bits);
     const __m256 half = _mm256_max_ps(half_v, _mm256_mul_ps(half_v, _mm256_andnot_ps(sign, _mm256_sub_ps(U1, U0))));
     const __m256 um = _mm256_mul_ps(half_v, _mm256_add_ps(U0, U1)), vm = _mm256_mul_ps(half_v, _mm256_add_ps(V0, V1));
     const __m256 a = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_sub_ps(um, half), half_v), zero), cols);
@@ -346,7 +347,7 @@ void set_plane_simd(bool enabled) { plane_simd.store(enabled, std::memory_order_
 }  // namespace internal
 
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start, const Eigen::Matrix3d& map_end,
-                     const PixelRays& rays, float shade, cv::Mat& radiance, std::optional<SensorOutput> mosaic) {
+                     const PixelRays& rays, float shade, cv::Mat& radiance, std::optional<SensorOutput> mosaic, int threads) {
   const SensorOutput pattern = mosaic.value_or(SensorOutput::kBgr);
   const bool one_channel = pattern != SensorOutput::kBgr;
   const int rows = rays.height(), cols = rays.width();
@@ -362,10 +363,6 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   // segment crosses a texture row take the general path (segment_mean).
   const size_t n = static_cast<size_t>(cols);
   const size_t n8 = (n + 7) / 8 * 8;  // the AVX2 row's padding
-  std::vector<float> x(n8), y(n8), u0(n8), v0(n8), u1(n8), v1(n8), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
-  std::vector<float> row_out(n8);
-  std::vector<std::uint8_t> general(n8);
-  std::vector<std::int32_t> ia(n), ib(n), jr(n);
   const float colsf = static_cast<float>(texture.cols()), rowsf = static_cast<float>(texture.rows());
   const int last_i = texture.cols() - 1, last_j = texture.rows();
   // Only the layout this image needs is made (PrefilteredPlaneTexture makes each on first use).
@@ -381,140 +378,164 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   const std::ptrdiff_t plane_stride = plane_table[0].stride;
 #if defined(SACCADE_PLANE_AVX2)
   const bool avx2 = cpu_has_avx2_fma();
-  Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
-  PlaneRow avx2_row{};
-  if (avx2) {
-    const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
-    avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), base, {0, 0},
-                static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
-                kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
-  }
-  std::vector<float> row_rgba(avx2 && !one_channel ? 4 * n8 : 0);
+  const Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
 #endif
-  for (int r = 0; r < rows; ++r) {
-    if (rays.affine()) {
-      for (size_t c = 0; c < n; ++c) x[c] = static_cast<float>(c), y[c] = static_cast<float>(r);
-    } else {
-      const auto* xy = rays.xy().ptr<cv::Vec2f>(r);
-      for (size_t c = 0; c < n; ++c) x[c] = xy[c][0], y[c] = xy[c][1];
-    }
+  // Rows [row_begin, row_end) with their own scratch rows (parallel_rows: a row's result
+  // depends on nothing but the row).
+  auto rows_part = [&](int row_begin, int row_end) {
+    std::vector<float> x(n8), y(n8), u0(n8), v0(n8), u1(n8), v1(n8), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
+    std::vector<float> row_out(n8);
+    std::vector<std::uint8_t> general(n8 / 8);
+    std::vector<std::int32_t> ia(n), ib(n), jr(n);
 #if defined(SACCADE_PLANE_AVX2)
-    if (avx2 && !one_channel) {
-      for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
-      plane_row_avx2<true>(avx2_row, row_rgba.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
-      float* out = radiance.ptr<float>(r);
-      for (size_t c = 0; c < n; ++c) {
-        if (general[c]) {
-          const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
-          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];
-        } else {
+    PlaneRow avx2_row{};
+    if (avx2) {
+      const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
+      avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), base, {0, 0},
+                  static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
+                  kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
+    }
+    std::vector<float> row_rgba(avx2 && !one_channel ? 4 * n8 : 0);
+#endif
+    // Pinhole rays: x is the column (padding lanes: any seen point), y the row.
+    if (rays.affine()) {
+      for (size_t c = 0; c < n8; ++c) x[c] = static_cast<float>(std::min(c, n - 1));
+    }
+    for (int r = row_begin; r < row_end; ++r) {
+      if (rays.affine()) {
+        std::fill(y.begin(), y.end(), static_cast<float>(r));
+      } else {
+        const auto* xy = rays.xy().ptr<cv::Vec2f>(r);
+        for (size_t c = 0; c < n; ++c) x[c] = xy[c][0], y[c] = xy[c][1];
+        for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
+      }
+#if defined(SACCADE_PLANE_AVX2)
+      // Pixels whose segment crosses texture rows (the AVX2 row's general bits) take segment_mean.
+      auto for_each_general = [&](auto&& take) {
+        for (size_t b = 0; b < n8 / 8; ++b) {
+          for (unsigned bits = general[b]; bits != 0; bits &= bits - 1) {
+            const size_t c = 8 * b + static_cast<size_t>(__builtin_ctz(bits));
+            if (c < n) take(c);
+          }
+        }
+      };
+      if (avx2 && !one_channel) {
+        plane_row_avx2<true>(avx2_row, row_rgba.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        float* out = radiance.ptr<float>(r);
+        for (size_t c = 0; c < n; ++c) {
           for (size_t k = 0; k < 3; ++k) out[3 * c + k] = row_rgba[4 * c + k];
         }
+        for_each_general([&](size_t c) {
+          const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];
+        });
+        continue;
       }
-      continue;
-    }
-    if (avx2) {
-      for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
-      const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
-      const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
-      avx2_row.offset[0] = channel_of[0] * plane_floats;
-      avx2_row.offset[1] = channel_of[1] * plane_floats;
-      plane_row_avx2<false>(avx2_row, row_out.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
-      float* out = radiance.ptr<float>(r);
-      for (size_t c = 0; c < n; ++c) {
-        out[c] = general[c] ? plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade
-                            : row_out[c];
+      if (avx2) {
+        const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
+        const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
+        avx2_row.offset[0] = channel_of[0] * plane_floats;
+        avx2_row.offset[1] = channel_of[1] * plane_floats;
+        // Straight into the image row when it holds whole blocks of 8.
+        float* out = radiance.ptr<float>(r);
+        float* block_out = n8 == n ? out : row_out.data();
+        plane_row_avx2<false>(avx2_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        if (block_out != out) std::copy_n(row_out.begin(), n, out);
+        for_each_general([&](size_t c) {
+          out[c] = plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+        });
+        continue;
       }
-      continue;
-    }
 #endif
-    // Eigen array expressions: vectorised explicitly (packet min/max/select/casts).
-    using Row = Eigen::Map<Eigen::ArrayXf>;
-    using IntRow = Eigen::Map<Eigen::Array<std::int32_t, Eigen::Dynamic, 1>>;
-    const auto N = static_cast<Eigen::Index>(n);
-    const Row X(x.data(), N), Y(y.data(), N);
-    Row U0(u0.data(), N), V0(v0.data(), N), U1(u1.data(), N), V1(v1.data(), N), seen_r(seen.data(), N);
-    Row one_r(one_piece.data(), N), fa_r(fa.data(), N), fb_r(fb.data(), N), wy_r(wy.data(), N), scale_r(scale.data(), N);
-    IntRow ia_r(ia.data(), N), ib_r(ib.data(), N), jr_r(jr.data(), N);
-    // w = third coordinate at both ends (kept in scale_r and wy_r for a moment).
-    scale_r = H0(2, 0) * X + H0(2, 1) * Y + H0(2, 2);
-    wy_r = H1(2, 0) * X + H1(2, 1) * Y + H1(2, 2);
-    seen_r = (scale_r > kMinW && wy_r > kMinW).cast<float>();
-    scale_r = scale_r.max(kMinW).inverse();
-    wy_r = wy_r.max(kMinW).inverse();
-    U0 = ((H0(0, 0) * X + H0(0, 1) * Y + H0(0, 2)) * scale_r).max(-limit).min(limit);
-    V0 = ((H0(1, 0) * X + H0(1, 1) * Y + H0(1, 2)) * scale_r).max(-limit).min(limit);
-    U1 = ((H1(0, 0) * X + H1(0, 1) * Y + H1(0, 2)) * wy_r).max(-limit).min(limit);
-    V1 = ((H1(1, 0) * X + H1(1, 1) * Y + H1(1, 2)) * wy_r).max(-limit).min(limit);
-    // row_mean's arithmetic for the one-piece case (|dv| < 1): centre (um, vm), half-length.
-    one_r = ((V1 - V0).abs() < kMaxPieceRows).select(seen_r, 0.0f);
-    scale_r = (0.5f * (U1 - U0).abs()).max(0.5f);   // half
-    fa_r = (0.5f * (U0 + U1) - scale_r + 0.5f).max(0.0f).min(colsf);  // a
-    fb_r = (0.5f * (U0 + U1) + scale_r + 0.5f).max(0.0f).min(colsf);  // b
-    wy_r = (0.5f * (V0 + V1) + 1.0f).max(0.0f).min(rowsf + 1.0f);     // padded row coordinate
-    ia_r = fa_r.cast<std::int32_t>().min(last_i);
-    ib_r = fb_r.cast<std::int32_t>().min(last_i);
-    jr_r = wy_r.cast<std::int32_t>().min(last_j);
-    fa_r -= ia_r.cast<float>();
-    fb_r -= ib_r.cast<float>();
-    wy_r -= jr_r.cast<float>();
-    scale_r = (0.5f * shade) / scale_r;
-    float* out = radiance.ptr<float>(r);
-    if (one_channel) {
-      // One channel a pixel: the filter's, from its plane.
-      const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
-      const std::array<const float*, 2> plane_of{plane_table[static_cast<size_t>(channel_of[0])].base,
-                                                 plane_table[static_cast<size_t>(channel_of[1])].base};
+      // Eigen array expressions: vectorised explicitly (packet min/max/select/casts).
+      using Row = Eigen::Map<Eigen::ArrayXf>;
+      using IntRow = Eigen::Map<Eigen::Array<std::int32_t, Eigen::Dynamic, 1>>;
+      const auto N = static_cast<Eigen::Index>(n);
+      const Row X(x.data(), N), Y(y.data(), N);
+      Row U0(u0.data(), N), V0(v0.data(), N), U1(u1.data(), N), V1(v1.data(), N), seen_r(seen.data(), N);
+      Row one_r(one_piece.data(), N), fa_r(fa.data(), N), fb_r(fb.data(), N), wy_r(wy.data(), N), scale_r(scale.data(), N);
+      IntRow ia_r(ia.data(), N), ib_r(ib.data(), N), jr_r(jr.data(), N);
+      // w = third coordinate at both ends (kept in scale_r and wy_r for a moment).
+      scale_r = H0(2, 0) * X + H0(2, 1) * Y + H0(2, 2);
+      wy_r = H1(2, 0) * X + H1(2, 1) * Y + H1(2, 2);
+      seen_r = (scale_r > kMinW && wy_r > kMinW).cast<float>();
+      scale_r = scale_r.max(kMinW).inverse();
+      wy_r = wy_r.max(kMinW).inverse();
+      U0 = ((H0(0, 0) * X + H0(0, 1) * Y + H0(0, 2)) * scale_r).max(-limit).min(limit);
+      V0 = ((H0(1, 0) * X + H0(1, 1) * Y + H0(1, 2)) * scale_r).max(-limit).min(limit);
+      U1 = ((H1(0, 0) * X + H1(0, 1) * Y + H1(0, 2)) * wy_r).max(-limit).min(limit);
+      V1 = ((H1(1, 0) * X + H1(1, 1) * Y + H1(1, 2)) * wy_r).max(-limit).min(limit);
+      // row_mean's arithmetic for the one-piece case (|dv| < 1): centre (um, vm), half-length.
+      one_r = ((V1 - V0).abs() < kMaxPieceRows).select(seen_r, 0.0f);
+      scale_r = (0.5f * (U1 - U0).abs()).max(0.5f);   // half
+      fa_r = (0.5f * (U0 + U1) - scale_r + 0.5f).max(0.0f).min(colsf);  // a
+      fb_r = (0.5f * (U0 + U1) + scale_r + 0.5f).max(0.0f).min(colsf);  // b
+      wy_r = (0.5f * (V0 + V1) + 1.0f).max(0.0f).min(rowsf + 1.0f);     // padded row coordinate
+      ia_r = fa_r.cast<std::int32_t>().min(last_i);
+      ib_r = fb_r.cast<std::int32_t>().min(last_i);
+      jr_r = wy_r.cast<std::int32_t>().min(last_j);
+      fa_r -= ia_r.cast<float>();
+      fb_r -= ib_r.cast<float>();
+      wy_r -= jr_r.cast<float>();
+      scale_r = (0.5f * shade) / scale_r;
+      float* out = radiance.ptr<float>(r);
+      if (one_channel) {
+        // One channel a pixel: the filter's, from its plane.
+        const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
+        const std::array<const float*, 2> plane_of{plane_table[static_cast<size_t>(channel_of[0])].base,
+                                                   plane_table[static_cast<size_t>(channel_of[1])].base};
+        for (size_t c = 0; c < n; ++c) {
+          float m;
+          const int k = channel_of[c & 1];
+          if (c + 32 < n) {  // the table rows are streamed from far memory: ask for them early
+            const float* ahead = plane_of[c & 1] + jr[c + 32] * plane_stride + ia[c + 32];
+            __builtin_prefetch(ahead);
+            __builtin_prefetch(ahead + plane_stride);
+          }
+          if (one_piece[c] != 0.0f) {
+            const float* r0 = plane_of[c & 1] + jr[c] * plane_stride;
+            const float* r1 = r0 + plane_stride;
+            const float d0 = (r0[ib[c]] + fb[c] * (r0[ib[c] + 1] - r0[ib[c]])) - (r0[ia[c]] + fa[c] * (r0[ia[c] + 1] - r0[ia[c]]));
+            const float d1 = (r1[ib[c]] + fb[c] * (r1[ib[c] + 1] - r1[ib[c]])) - (r1[ia[c]] + fa[c] * (r1[ia[c] + 1] - r1[ia[c]]));
+            m = (d0 + wy[c] * (d1 - d0)) * scale[c];
+          } else if (seen[c] != 0.0f) {
+            m = plane_table[static_cast<size_t>(k)].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+          } else {
+            m = 0.0f;
+          }
+          out[c] = m;
+        }
+        continue;
+      }
       for (size_t c = 0; c < n; ++c) {
-        float m;
-        const int k = channel_of[c & 1];
-        if (c + 32 < n) {  // the table rows are streamed from far memory: ask for them early
-          const float* ahead = plane_of[c & 1] + jr[c + 32] * plane_stride + ia[c + 32];
+        Rgba m;
+        if (c + 16 < n && table) {  // the table rows are streamed from far memory: ask for them early
+          const float* ahead = table + jr[c + 16] * stride + 4 * ia[c + 16];
           __builtin_prefetch(ahead);
-          __builtin_prefetch(ahead + plane_stride);
+          __builtin_prefetch(ahead + stride);
         }
         if (one_piece[c] != 0.0f) {
-          const float* r0 = plane_of[c & 1] + jr[c] * plane_stride;
-          const float* r1 = r0 + plane_stride;
-          const float d0 = (r0[ib[c]] + fb[c] * (r0[ib[c] + 1] - r0[ib[c]])) - (r0[ia[c]] + fa[c] * (r0[ia[c] + 1] - r0[ia[c]]));
-          const float d1 = (r1[ib[c]] + fb[c] * (r1[ib[c] + 1] - r1[ib[c]])) - (r1[ia[c]] + fa[c] * (r1[ia[c] + 1] - r1[ia[c]]));
+          const float* r0 = table + jr[c] * stride;
+          const float* r1 = r0 + stride;
+          const Rgba a0 = Eigen::Map<const Rgba>(r0 + 4 * ia[c]), a0n = Eigen::Map<const Rgba>(r0 + 4 * ia[c] + 4);
+          const Rgba b0 = Eigen::Map<const Rgba>(r0 + 4 * ib[c]), b0n = Eigen::Map<const Rgba>(r0 + 4 * ib[c] + 4);
+          const Rgba a1 = Eigen::Map<const Rgba>(r1 + 4 * ia[c]), a1n = Eigen::Map<const Rgba>(r1 + 4 * ia[c] + 4);
+          const Rgba b1 = Eigen::Map<const Rgba>(r1 + 4 * ib[c]), b1n = Eigen::Map<const Rgba>(r1 + 4 * ib[c] + 4);
+          const Rgba d0 = (b0 + fb[c] * (b0n - b0)) - (a0 + fa[c] * (a0n - a0));
+          const Rgba d1 = (b1 + fb[c] * (b1n - b1)) - (a1 + fa[c] * (a1n - a1));
           m = (d0 + wy[c] * (d1 - d0)) * scale[c];
         } else if (seen[c] != 0.0f) {
-          m = plane_table[static_cast<size_t>(k)].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+          m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
         } else {
-          m = 0.0f;
+          m = Rgba::Zero();
         }
-        out[c] = m;
+        out[3 * c] = m[0];
+        out[3 * c + 1] = m[1];
+        out[3 * c + 2] = m[2];
       }
-      continue;
     }
-    for (size_t c = 0; c < n; ++c) {
-      Rgba m;
-      if (c + 16 < n && table) {  // the table rows are streamed from far memory: ask for them early
-        const float* ahead = table + jr[c + 16] * stride + 4 * ia[c + 16];
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + stride);
-      }
-      if (one_piece[c] != 0.0f) {
-        const float* r0 = table + jr[c] * stride;
-        const float* r1 = r0 + stride;
-        const Rgba a0 = Eigen::Map<const Rgba>(r0 + 4 * ia[c]), a0n = Eigen::Map<const Rgba>(r0 + 4 * ia[c] + 4);
-        const Rgba b0 = Eigen::Map<const Rgba>(r0 + 4 * ib[c]), b0n = Eigen::Map<const Rgba>(r0 + 4 * ib[c] + 4);
-        const Rgba a1 = Eigen::Map<const Rgba>(r1 + 4 * ia[c]), a1n = Eigen::Map<const Rgba>(r1 + 4 * ia[c] + 4);
-        const Rgba b1 = Eigen::Map<const Rgba>(r1 + 4 * ib[c]), b1n = Eigen::Map<const Rgba>(r1 + 4 * ib[c] + 4);
-        const Rgba d0 = (b0 + fb[c] * (b0n - b0)) - (a0 + fa[c] * (a0n - a0));
-        const Rgba d1 = (b1 + fb[c] * (b1n - b1)) - (a1 + fa[c] * (a1n - a1));
-        m = (d0 + wy[c] * (d1 - d0)) * scale[c];
-      } else if (seen[c] != 0.0f) {
-        m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
-      } else {
-        m = Rgba::Zero();
-      }
-      out[3 * c] = m[0];
-      out[3 * c + 1] = m[1];
-      out[3 * c + 2] = m[2];
-    }
-  }
+  };
+  parallel_rows(rows, threads, rows_part);
 }
 
 }  // namespace saccade::model::scene

@@ -98,10 +98,11 @@ class PrefilteredPlaneTexture {
 /// `mosaic`, only the channel of each pixel's filter is computed and `radiance` is CV_32FC1
 /// (a mosaic radiance, which expose() takes for a sensor of that mosaic). On CPUs with AVX2 and
 /// FMA the rows are computed 8 pixels at a time (chosen at run time; the same arithmetic up to
-/// rounding, fused multiply-adds).
+/// rounding, fused multiply-adds). `threads` > 1 splits the rows over that many threads
+/// (parallel_rows), with the same result.
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start,
                      const Eigen::Matrix3d& map_end, const PixelRays& rays, float shade, cv::Mat& radiance,
-                     std::optional<SensorOutput> mosaic = std::nullopt);
+                     std::optional<SensorOutput> mosaic = std::nullopt, int threads = 1);
 
 namespace internal {
 /// Tests only: false makes integrate_plane take its portable loops on any CPU (default true), so

@@ -20,6 +20,8 @@ void read_render_settings(const config::ConfigNode& render, RenderSettings& sett
   if (!(settings.subsample_pixels > 0.0)) render.fail("subsample_pixels", "must be > 0");
   settings.defocus = render.get_or("defocus", settings.defocus);
   settings.motion_blur = render.get_or("motion_blur", settings.motion_blur);
+  settings.threads = render.get_or("threads", settings.threads);
+  if (settings.threads < 1 || settings.threads > 64) render.fail("threads", "must be in 1..64");
 }
 
 }  // namespace saccade::model::scene

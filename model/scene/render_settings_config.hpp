@@ -7,6 +7,7 @@
 //     subsample_pixels: 1.0    # reference mode: largest image motion between them [px]
 //     defocus: true
 //     motion_blur: true
+//     threads: 1               # one frame's rows split over this many threads (same image)
 #pragma once
 
 #include "model/config/yaml_config.hpp"

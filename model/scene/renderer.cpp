@@ -10,6 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "model/scene/row_parallel.hpp"
+
 namespace saccade::model::scene {
 
 namespace {
@@ -71,6 +73,7 @@ SceneRenderer::SceneRenderer(std::shared_ptr<const Scene> scene, RenderSettings 
   if (!scene_) throw std::invalid_argument("SceneRenderer: scene is null");
   if (settings_.max_subsamples < 1) throw std::invalid_argument("render max_subsamples must be >= 1");
   if (!(settings_.subsample_pixels > 0.0)) throw std::invalid_argument("render subsample_pixels must be > 0");
+  if (settings_.threads < 1) throw std::invalid_argument("render threads must be >= 1");
   if (settings_.background_cache_entries < 1) throw std::invalid_argument("render background_cache_entries must be >= 1");
   if (!(settings_.background_flow_tolerance_px >= 0.0)) {
     throw std::invalid_argument("render background_flow_tolerance_px must be >= 0");
@@ -193,7 +196,7 @@ void SceneRenderer::render_fast_background(const CameraOptics& camera, const Eig
   const auto texture = prefiltered_texture(level, background_blur_px(camera, X_end) * texels_per_px);
   const cv::Size size(level_texture.cols, level_texture.rows);
   integrate_plane(*texture, plane_texture_map(s, size, X_start), plane_texture_map(s, size, X_end), *cache.pixel_rays_,
-                  background_shade(), image, mosaic);
+                  background_shade(), image, mosaic, settings_.threads);
 }
 
 const cv::Mat& SceneRenderer::background_layer(const CameraOptics& camera, const PoseAtTime& X_WC, double t_end,
@@ -429,6 +432,12 @@ void SceneRenderer::composite_target(const SceneTarget& target, const TargetPlan
     const Eigen::Matrix3d R = poses[s].linear();
     const Eigen::Vector3d o = (poses[s].translation() - p_W).cwiseQuotient(a);
     const double oo = o.squaredNorm() - 1.0;
+    // Fast mode, pinhole camera: the scaled world ray of pixel (u, v) is M (u, v, 1) with
+    // M = diag(1/a) R K^-1, one product for the instant (equal to the general path's
+    // (R K^-1 (u, v, 1)) / a up to rounding).
+    const bool pinhole_rays = rays && rays->affine();
+    const Eigen::Matrix3d M = pinhole_rays ? Eigen::Matrix3d(a.cwiseInverse().asDiagonal() * R * rays->K_inv())
+                                           : Eigen::Matrix3d::Zero();
     for (int r = 0; r < bbox.height; ++r) {
       const int row = bbox.y + r;
       auto* layer = cache.layer_.ptr<cv::Vec3f>(r);
@@ -443,10 +452,11 @@ void SceneRenderer::composite_target(const SceneTarget& target, const TargetPlan
             // Sub-pixel ray by bilinear interpolation of the cached pixel-centre rays (fast
             // mode: the pinhole ray itself, or the interpolated undistorted (x, y, 1)).
             const double du = (j + 0.5) / ss - 0.5, dv = (i + 0.5) / ss - 0.5;
-            Eigen::Vector3d d_C;
-            if (rays && rays->affine()) {
-              d_C = rays->K_inv() * Eigen::Vector3d(col + du, row + dv, 1.0);
+            Eigen::Vector3d d;
+            if (pinhole_rays) {
+              d = M.col(0) * (col + du) + M.col(1) * (row + dv) + M.col(2);
             } else {
+              Eigen::Vector3d d_C;
               const int c1 = std::clamp(du >= 0 ? col + 1 : col - 1, 0, cols - 1);
               const int r1 = std::clamp(dv >= 0 ? row + 1 : row - 1, 0, rows - 1);
               const double wu = std::abs(du), wv = std::abs(dv);
@@ -458,8 +468,8 @@ void SceneRenderer::composite_target(const SceneTarget& target, const TargetPlan
                          wv * ((1 - wu) * at(r1, col, k) + wu * at(r1, c1, k));
               }
               if (rays) d_C.z() = 1.0;
+              d = (R * d_C).cwiseQuotient(a);
             }
-            const Eigen::Vector3d d = (R * d_C).cwiseQuotient(a);
             // |o + t d|^2 = 1, nearest positive root.
             const double A = d.squaredNorm(), B = 2.0 * o.dot(d);
             const double disc = B * B - 4.0 * A * oo;
@@ -627,7 +637,11 @@ void SceneRenderer::render(const CameraOptics& camera, const SensorSettings& sen
     throw std::invalid_argument("sensor size differs from the camera intrinsics' image size");
   }
   const Composed c = compose(camera, X_WC, t_end, exposure, sensor.output, cache);
-  expose(sensor, *c.background, exposure, noise_seed, image);
+  // expose() in parts of rows (each pixel's DN depends on nothing but the pixel).
+  image.create(sensor.height, sensor.width, sensor.output != SensorOutput::kBgr ? CV_8UC1 : CV_8UC3);
+  parallel_rows(sensor.height, settings_.threads, [&](int begin, int end) {
+    expose_region(sensor, *c.background, cv::Rect(0, begin, sensor.width, end - begin), exposure, noise_seed, image);
+  });
   if (c.dirty.area() > 0) expose_region(sensor, cache.radiance_, c.dirty, exposure, noise_seed, image);
 }
 

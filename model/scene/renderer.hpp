@@ -101,6 +101,9 @@ struct RenderSettings {
   /// corners within one motion-blur segment (see the method above) [px]; 0 always averages
   /// the S_bg sub-exposure samples.
   double background_flow_tolerance_px = 1.0;
+  /// Threads one frame's rows are split over (>= 1): fast mode's background and the sensor's
+  /// exposure (row_parallel.hpp). The image is the same, bit for bit, for any count.
+  int threads = 1;
 };
 
 namespace internal {

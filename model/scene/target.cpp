@@ -27,6 +27,11 @@ EllipsoidTarget::EllipsoidTarget(Eigen::Vector3d semi_axes, TargetPattern patter
     throw std::invalid_argument("target semi_axes must all be finite and > 0");
   }
   if (!(emission >= 0.0)) throw std::invalid_argument("target emission must be >= 0");
+  if (pattern_ == TargetPattern::kDoll) {
+    piece_rgb_ = {hsv_to_rgb(25.0, 0.45, 0.95), hsv_to_rgb(355.0, 0.85, 0.85), hsv_to_rgb(225.0, 0.8, 0.7)};
+  } else if (pattern_ == TargetPattern::kHead) {
+    piece_rgb_ = {hsv_to_rgb(22.0, 0.42, 0.9), hsv_to_rgb(25.0, 0.6, 0.18), Eigen::Vector3f::Zero()};
+  }
 }
 
 EllipsoidTarget EllipsoidTarget::zhao2011_flower() {
@@ -47,13 +52,13 @@ Eigen::Vector3f EllipsoidTarget::albedo(const Eigen::Vector3d& n) const {
       return hsv_to_rgb(hue, 0.65 + 0.3 * fold, 0.45 + 0.5 * fold);
     }
     case TargetPattern::kDoll: {
-      if (n.y() < -0.45) return hsv_to_rgb(25.0, 0.45, 0.95);     // head (up is -y)
-      if (n.y() < 0.25) return hsv_to_rgb(355.0, 0.85, 0.85);     // top
-      return hsv_to_rgb(225.0, 0.8, 0.7);                          // bottom
+      if (n.y() < -0.45) return piece_rgb_[0];  // head (up is -y): H 25 deg, S 0.45, V 0.95
+      if (n.y() < 0.25) return piece_rgb_[1];   // top: 355, 0.85, 0.85
+      return piece_rgb_[2];                     // bottom: 225, 0.8, 0.7
     }
     case TargetPattern::kHead: {
       const bool face = n.z() < 0.1 && n.y() > -0.55;  // towards the cameras, below the hairline
-      return face ? hsv_to_rgb(22.0, 0.42, 0.9) : hsv_to_rgb(25.0, 0.6, 0.18);
+      return face ? piece_rgb_[0] : piece_rgb_[1];  // face: 22 deg, 0.42, 0.9; hair: 25 deg, 0.6, 0.18
     }
     case TargetPattern::kChecker: {
       const auto cell = static_cast<long>(std::floor(4.0 * (n.x() + 1.0)) + std::floor(4.0 * (n.y() + 1.0)));

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <string>
 
 namespace saccade::model::scene {
@@ -52,6 +53,9 @@ class EllipsoidTarget {
   Eigen::Vector3d semi_axes_;
   TargetPattern pattern_;
   Eigen::Vector3f solid_rgb_;
+  // The constant colours of the piecewise patterns (doll: head, top, bottom; head: face, hair),
+  // converted once (albedo() is called for every ray that hits).
+  std::array<Eigen::Vector3f, 3> piece_rgb_{};
   double emission_;
 };
 

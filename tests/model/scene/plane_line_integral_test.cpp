@@ -167,5 +167,34 @@ TEST(PlaneLineIntegral, VectorAndPortablePathsAgree) {
   }
 }
 
+TEST(PlaneLineIntegral, RowsSplitOverThreadsGiveTheSameImage) {
+  // render.threads: the rows cut into parts on a worker pool give the image of one thread, bit
+  // for bit, on both paths (AVX2 and portable), colour and mosaic, pinhole and distorted rays,
+  // an image width of whole 8-pixel blocks (written in place) and one with a tail.
+  cv::Mat texture(150, 170, CV_32FC3);
+  cv::randu(texture, 0.0, 1.0);
+  const PrefilteredPlaneTexture prefix(texture, 1.7);
+  Eigen::Matrix3d A;
+  A << 60, 0, 85, 0, 60, 75, 0, 0, 1;
+  const Eigen::Matrix3d start = A * Eigen::AngleAxisd(-0.04, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d end = A * Eigen::AngleAxisd(0.07, Eigen::Vector3d(0.8, 1.0, 0.0).normalized()).toRotationMatrix();
+  const optics::CameraIntrinsics distorted(70, 70, 23.5, 20.5, 48, 41, {-0.2, 0.05, 0.001, -0.002, 0.0});
+  for (const optics::CameraIntrinsics& K : {optics::CameraIntrinsics(70, 70, 25.5, 20.5, 51, 41),
+                                            optics::CameraIntrinsics(70, 70, 23.5, 20.5, 48, 41), distorted}) {
+    const PixelRays rays(K);
+    for (const bool simd : {true, false}) {
+      internal::set_plane_simd(simd);
+      for (const auto mosaic : {std::optional<SensorOutput>(), std::optional<SensorOutput>(SensorOutput::kBayerGbrg)}) {
+        cv::Mat one, split;
+        integrate_plane(prefix, start, end, rays, 0.9f, one, mosaic, 1);
+        integrate_plane(prefix, start, end, rays, 0.9f, split, mosaic, 3);
+        EXPECT_EQ(cv::norm(one, split, cv::NORM_INF), 0.0) << "simd " << simd << " width " << K.width();
+        EXPECT_GT(cv::norm(one, cv::NORM_INF), 0.1);
+      }
+    }
+    internal::set_plane_simd(true);
+  }
+}
+
 }  // namespace
 }  // namespace saccade::model::scene

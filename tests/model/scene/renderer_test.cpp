@@ -265,6 +265,42 @@ TEST(SceneRenderer, FastBackgroundMotionBlurAgreesWithSubExposureAveraging) {
   EXPECT_LT(diff, 0.25 * motion) << "fast path " << diff << ", motion blur itself " << motion;
 }
 
+TEST(SceneRenderer, FrameIsTheSameForAnyThreadCount) {
+  // render.threads splits a frame's rows (fast background, exposure) over a worker pool: the
+  // frames of 1, 2 and 5 threads are equal bit for bit, both modes, Bayer and BGR, noise on,
+  // panning (a new background every frame) with the flower in view.
+  const CameraOptics cam = zhao_camera(2);
+  auto scene = std::make_shared<Scene>();
+  scene->background = std::make_shared<Background>(BackgroundSettings{});
+  scene->targets.push_back(SceneTarget{EllipsoidTarget::zhao2011_flower(),
+                                       std::make_shared<CircleTrajectory>(Eigen::Vector3d(0, 0, 0.35), 0.03, 5.0)});
+  const PoseAtTime panning = [](double t) { return Eigen::Isometry3d(Eigen::AngleAxisd(2.0 * t, Eigen::Vector3d::UnitY())); };
+  for (const RenderQuality quality : {RenderQuality::kFast, RenderQuality::kReference}) {
+    for (const SensorOutput output : {SensorOutput::kBayerRggb, SensorOutput::kBgr}) {
+      SensorSettings sensor;
+      sensor.output = output;
+      cv::Mat one;
+      for (const int threads : {1, 2, 5}) {
+        RenderSettings settings;
+        settings.quality = quality;
+        settings.threads = threads;
+        RenderCache cache;
+        cv::Mat image;
+        SceneRenderer(scene, settings).render(cam, sensor, panning, 0.1, 0.002, 7, cache, image);
+        if (threads == 1) {
+          one = image;
+          EXPECT_GT(cv::norm(image, cv::NORM_INF), 100.0);
+        } else {
+          EXPECT_EQ(cv::norm(one, image, cv::NORM_INF), 0.0) << "threads " << threads;
+        }
+      }
+    }
+  }
+  RenderSettings none;
+  none.threads = 0;
+  EXPECT_THROW(SceneRenderer(scene, none), std::invalid_argument);
+}
+
 TEST(SceneRenderer, DiscKernelHasTheDiscsSecondMoment) {
   // The kernel is the disc integrated over each pixel: <r^2> = d^2/8 + 1/6, sum 1.
   const cv::Mat k = SceneRenderer::disc_kernel(9.0);
