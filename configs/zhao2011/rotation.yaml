@@ -32,10 +32,8 @@ camera:
   max_subsamples: 8
   subsample_pixels: 1.0
 render:
-  quality: reference             # reference | fast (docs/renderer.md, "Fast mode"). Zhao stays on reference: its
-                                 # fast mode (about 2x faster on 512x512 Bayer) misses the whole-frame fidelity
-                                 # bounds (M0 2 %, centroid 0.1 px); camera.max_subsamples and camera.subsample_pixels
-                                 # apply to reference mode
+  quality: fast                  # reference | fast (docs/renderer.md, "Fast mode"; fidelity on the tracking window);
+                                 # camera.max_subsamples and camera.subsample_pixels apply to reference mode
 vision:
   min_mass: 1
   window_px: 128                 # tracking window around the last centroid (not in the paper; docs/zhao2011.md, section 9)

@@ -193,6 +193,7 @@ struct PlaneRow {
   const float* x;  // ray (x, y, 1) of each pixel
   const float* y;
   int n;
+  int width;                  // pixels of the image row (<= n; kRgba writes only these)
   const float* base;          // planes() data
   std::int32_t offset[2];     // plane start (floats) of even and odd columns' channels
   std::int32_t stride;        // floats from one padded row to the next
@@ -230,7 +231,10 @@ SACCADE_AVX2 inline __m256 lerp_gather_avx2(const float* base, __m256i idx, __m2
 }
 
 // kRgba: the same for the RGBA table (offsets unused, stride in floats, 4 floats an entry); out
-// then holds 4 floats a pixel, the two entries a lerp needs are one 32-byte load per pixel.
+// is then the RGB image row (3 floats a pixel, `width` pixels: each pixel's RGBA is one 16-byte
+// store whose fourth float the next pixel overwrites; the row's last pixel is stored as three
+// floats, so nothing beyond the row is touched). The two entries a lerp needs are one 32-byte
+// load per pixel.
 template <bool kRgba>
 SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1,
                                  std::uint8_t* general) {
@@ -293,9 +297,15 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
       _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[0] + 3 * q.stride), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[7] + 3 * q.stride), _MM_HINT_T0);
       for (int l = 0; l < 8; ++l) {
-        float* o = out + 4 * (c + l);
+        if (c + l >= q.width) break;
+        float* o = out + 3 * (c + l);
+        const bool last = c + l == q.width - 1;
         if (one_l[l] == 0.0f) {
-          _mm_storeu_ps(o, _mm_setzero_ps());
+          if (last) {
+            o[0] = o[1] = o[2] = 0.0f;
+          } else {
+            _mm_storeu_ps(o, _mm_setzero_ps());
+          }
           continue;
         }
         const float* r0 = q.base + ga[l];
@@ -305,7 +315,14 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
         const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride), pb1 = _mm256_loadu_ps(s0 + q.stride);
         const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
         const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
-        _mm_storeu_ps(o, _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l])));
+        const __m128 m = _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l]));
+        if (last) {
+          alignas(16) float rgba[4];
+          _mm_store_ps(rgba, m);
+          std::copy_n(rgba, 3, o);
+        } else {
+          _mm_storeu_ps(o, m);
+        }
       }
       continue;
     }
@@ -391,11 +408,10 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
     PlaneRow avx2_row{};
     if (avx2) {
       const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
-      avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), base, {0, 0},
+      avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), cols, base, {0, 0},
                   static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
                   kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
     }
-    std::vector<float> row_rgba(avx2 && !one_channel ? 4 * n8 : 0);
 #endif
     // Pinhole rays: x is the column (padding lanes: any seen point), y the row.
     if (rays.affine()) {
@@ -420,11 +436,8 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
         }
       };
       if (avx2 && !one_channel) {
-        plane_row_avx2<true>(avx2_row, row_rgba.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
         float* out = radiance.ptr<float>(r);
-        for (size_t c = 0; c < n; ++c) {
-          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = row_rgba[4 * c + k];
-        }
+        plane_row_avx2<true>(avx2_row, out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
         for_each_general([&](size_t c) {
           const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
           for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];

@@ -131,10 +131,9 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   c.sensor.noise = camera.get_or<bool>("noise", true);
   c.render.max_subsamples = camera.get_or<int>("max_subsamples", 8);
   c.render.subsample_pixels = camera.get_or<double>("subsample_pixels", 1.0);
-  // Zhao's fast mode is neither faster on 512x512 Bayer frames nor within the fidelity bounds yet
-  // (docs/renderer.md, "Fast mode"), so the Zhao system draws with the reference renderer unless
-  // a config asks for fast.
-  c.render.quality = model::scene::RenderQuality::kReference;
+  // Closed loops draw with the fast renderer unless a config asks for the reference (its
+  // fidelity against the reference on the tracking window: docs/renderer.md, "Fast mode").
+  c.render.quality = model::scene::RenderQuality::kFast;
   if (const auto r = root.optional_child("render")) model::scene::read_render_settings(*r, c.render);
 
   c.vision.width = c.sensor.width;
