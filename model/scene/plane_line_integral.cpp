@@ -120,6 +120,9 @@ using Rgba = Eigen::Array4f;
 // this: a slanted piece and its middle row differ in where they cross a horizontal edge by at
 // most one row, under a defocus disc of about a texel (docs/renderer.md, "Fast mode").
 constexpr float kMaxPieceRows = 2.0f;
+// At most 8 pieces (a pixel sweeping more than 16 texture rows in one exposure takes each
+// piece along its middle row), like the reference's 8 sub-exposures of the shipped configs.
+constexpr int kMaxPieces = 8;
 
 // A prefix-sum table in one of the two layouts: E floats an entry (4: RGBA, value Rgba; 1: one
 // channel's plane, value float).
@@ -161,9 +164,6 @@ struct Table {
   // kMaxPieceRows texture rows.
   Value segment_mean(float u0, float v0, float u1, float v1) const {
     const float du = u1 - u0, dv = v1 - v0;
-    // At most 8 pieces (a pixel sweeping more than 16 texture rows in one exposure takes each
-    // piece along its middle row), like the reference's 8 sub-exposures of the shipped configs.
-    constexpr int kMaxPieces = 8;
     const int pieces = std::min(kMaxPieces, 1 + static_cast<int>(std::abs(dv) / kMaxPieceRows));
     const float half = std::max(0.5f, 0.5f * std::abs(du) / static_cast<float>(pieces));
     if (pieces == 1) return row_mean(u0 + 0.5f * du, v0 + 0.5f * dv, half);
@@ -185,8 +185,10 @@ Table<E> table_of(const cv::Mat& m, const PrefilteredPlaneTexture& t) {
 // one-piece test, indices and weights as the portable loop in integrate_plane, and the eight
 // prefix-sum loads as gathers from the three planes (one buffer; lane l reads the plane of
 // column c + l's filter). Writes m for one-piece pixels and 0 for the others, the segment ends
-// of every pixel, and bit l of general[c / 8] where pixel c + l is seen and its segment crosses texture rows (the
-// caller takes those along segment_mean). n is a multiple of 8 (the buffers are padded).
+// of every pixel, and bit l of general[c / 8] where pixel c + l is seen and its segment crosses
+// texture rows (the caller takes those along segment_mean). The one-channel row takes a block
+// with such a pixel along segment_mean's pieces itself, 8 lanes at a time, and clears its bits.
+// n is a multiple of 8 (the buffers are padded).
 struct PlaneRow {
   const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
   const float* h1;
@@ -324,6 +326,48 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
           _mm_storeu_ps(o, m);
         }
       }
+      continue;
+    }
+    if (general_bits != 0) {
+      // Some segment of the block crosses texture rows (a fast rotation, e.g. a saccade):
+      // segment_mean's pieces for all 8 lanes (a one-piece lane is its one piece), the same
+      // arithmetic up to rounding, the lanes' piece counts masked.
+      const __m256 du = _mm256_sub_ps(U1, U0), dv = _mm256_sub_ps(V1, V0);
+      const __m256i pieces = _mm256_min_epi32(
+          _mm256_add_epi32(_mm256_cvttps_epi32(_mm256_div_ps(_mm256_andnot_ps(sign, dv), max_rows)), _mm256_set1_epi32(1)),
+          _mm256_set1_epi32(kMaxPieces));
+      const __m256 pieces_f = _mm256_cvtepi32_ps(pieces);
+      const __m256 half_p = _mm256_max_ps(half_v, _mm256_div_ps(_mm256_mul_ps(half_v, _mm256_andnot_ps(sign, du)), pieces_f));
+      const __m256 a_off = _mm256_sub_ps(half_v, half_p), b_off = _mm256_add_ps(half_p, half_v);
+      alignas(32) std::int32_t count[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(count), pieces);
+      const int seen_bits = _mm256_movemask_ps(seen);
+      int most = 1;
+      for (int l = 0; l < 8; ++l) {
+        if ((seen_bits >> l) & 1) most = std::max(most, count[l]);
+      }
+      __m256 sum = zero;
+      for (int k = 0; k < most; ++k) {
+        const __m256 s = _mm256_div_ps(_mm256_set1_ps(static_cast<float>(k) + 0.5f), pieces_f);
+        const __m256 uc = _mm256_fmadd_ps(s, du, U0), vc = _mm256_fmadd_ps(s, dv, V0);
+        const __m256 pa = clamp_avx2(_mm256_add_ps(uc, a_off), zero, cols), pb = clamp_avx2(_mm256_add_ps(uc, b_off), zero, cols);
+        const __m256 py = clamp_avx2(_mm256_add_ps(vc, one_v), zero, rows1);
+        const __m256i pia = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(pa), izero), last_i);
+        const __m256i pib = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(pb), izero), last_i);
+        const __m256i pj = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(py), izero), last_j);
+        const __m256 pfa = _mm256_sub_ps(pa, _mm256_cvtepi32_ps(pia)), pfb = _mm256_sub_ps(pb, _mm256_cvtepi32_ps(pib));
+        const __m256 pwy = _mm256_sub_ps(py, _mm256_cvtepi32_ps(pj));
+        const __m256i prow = _mm256_add_epi32(offsets, _mm256_mullo_epi32(pj, stride));
+        const __m256i pga = _mm256_add_epi32(prow, pia), pgb = _mm256_add_epi32(prow, pib);
+        const __m256 d0 = _mm256_sub_ps(lerp_gather_avx2(q.base, pgb, pfb), lerp_gather_avx2(q.base, pga, pfa));
+        const __m256 d1 = _mm256_sub_ps(lerp_gather_avx2(q.base, _mm256_add_epi32(pgb, stride), pfb),
+                                        lerp_gather_avx2(q.base, _mm256_add_epi32(pga, stride), pfa));
+        const __m256 active = _mm256_castsi256_ps(_mm256_cmpgt_epi32(pieces, _mm256_set1_epi32(k)));
+        sum = _mm256_add_ps(sum, _mm256_and_ps(_mm256_fmadd_ps(pwy, _mm256_sub_ps(d1, d0), d0), active));
+      }
+      const __m256 piece_scale = _mm256_div_ps(_mm256_mul_ps(half_shade, reciprocal_avx2(half_p)), pieces_f);
+      _mm256_storeu_ps(out + c, _mm256_and_ps(_mm256_mul_ps(sum, piece_scale), seen));
+      general[c / 8] = 0;
       continue;
     }
     const __m256i row0 = _mm256_add_epi32(offsets, _mm256_mullo_epi32(j, stride));

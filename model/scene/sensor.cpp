@@ -292,7 +292,12 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
     if (linear) {
       std::copy(dn.begin(), dn.begin() + n, o);
     } else {
-      for (int j = 0; j < n; ++j) o[j] = lut[static_cast<size_t>(index[static_cast<size_t>(j)])];
+      // Plain pointers: through the uint8_t store the compiler would otherwise reload the
+      // vectors' data pointers (thread_local) at every value.
+      const std::uint8_t* __restrict table = lut.data();
+      const std::int32_t* __restrict idx = index.data();
+      std::uint8_t* __restrict dst = o;
+      for (int j = 0; j < n; ++j) dst[j] = table[idx[j]];
     }
   }
 }
