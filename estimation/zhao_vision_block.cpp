@@ -54,6 +54,12 @@ ZhaoVisionBlock::ZhaoVisionBlock(ZhaoVisionParams params) : params_(params), fro
   declare_discrete_state(kStateSize);
 }
 
+int ZhaoVisionBlock::window_origin(double centre, int window, int size) {
+  centre = std::clamp(centre, -1e6, 1e6);  // before the int cast
+  const int o = 2 * static_cast<int>(std::lround(0.5 * (centre - 0.5 * (window - 1))));
+  return std::clamp(o, 0, size - window);
+}
+
 bool ZhaoVisionBlock::direct_feedthrough(int /*input_port*/, int /*output_port*/) const { return false; }
 
 void ZhaoVisionBlock::update(double /*t*/, const model::BlockState& x, const model::InputPorts& u,
@@ -64,15 +70,10 @@ void ZhaoVisionBlock::update(double /*t*/, const model::BlockState& x, const mod
     ImageMoments m;
     const double m0_prev = x.xd[4 * i];
     if (window_front_end_ && m0_prev >= 1.0 && x.xd[18] > 0.5) {
-      // The window around the previous centroid (file comment), its origin on an even pixel so
-      // the Bayer phase is the frame's, clamped inside the frame.
+      // The window around the previous centroid (file comment).
       const int w = params_.window;
-      const auto origin = [w](double centre, int size) {
-        const int o = 2 * static_cast<int>(std::lround(0.5 * (centre - 0.5 * (w - 1))));
-        return std::clamp(o, 0, size - w);
-      };
-      const int x0 = origin(x.xd[4 * i + 1] / m0_prev, params_.width);
-      const int y0 = origin(x.xd[4 * i + 2] / m0_prev, params_.height);
+      const int x0 = window_origin(x.xd[4 * i + 1] / m0_prev, w, params_.width);
+      const int y0 = window_origin(x.xd[4 * i + 2] / m0_prev, w, params_.height);
       const cv::Mat window = u.frame(i)(cv::Rect(x0, y0, w, w));
       if (window_front_end_->process(window, m) != FrontEndStatus::kOk) {
         ok = false;

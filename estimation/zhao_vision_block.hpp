@@ -76,6 +76,10 @@ class ZhaoVisionBlock final : public model::Block {
   explicit ZhaoVisionBlock(ZhaoVisionParams params);
   [[nodiscard]] const ZhaoVisionParams& params() const { return params_; }
   [[nodiscard]] const BayerHueFrontEnd& front_end() const { return front_end_; }
+  /// Origin (column or row) of the tracking window of side `window` around `centre` [px] in a
+  /// frame `size` px wide or high: an even pixel, so the window's Bayer phase is the frame's,
+  /// clamped inside the frame (a centre far off the frame is clamped first).
+  [[nodiscard]] static int window_origin(double centre, int window, int size);
 
   [[nodiscard]] std::optional<model::Period> period() const override { return model::Period{params_.period, params_.offset}; }
   void update(double t, const model::BlockState& x, const model::InputPorts& u,

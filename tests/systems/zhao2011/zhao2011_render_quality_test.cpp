@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "estimation/bayer_front_end.hpp"
+#include "estimation/zhao_vision_block.hpp"
 #include "model/config/yaml_config.hpp"
 #include "model/scene/camera_render_block.hpp"
 #include "systems/zhao2011/zhao2011_metrics.hpp"
@@ -72,12 +73,6 @@ TEST(Zhao2011RenderQuality, FastFramesMatchReferenceOnClosedLoopPoses) {
   const auto head = std::make_shared<const model::optics::CameraHead>(c.head->head);
   const int w = c.vision.window;
   const estimation::BayerHueFrontEnd front_end(c.vision.thresholds, c.vision.pattern, w, w);
-  // ZhaoVisionBlock's window origin: an even pixel (the frame's Bayer phase), inside the frame.
-  const auto origin = [w](double centre, int size) {
-    centre = std::clamp(centre, -1e6, 1e6);  // a point far off the frame: before the int cast
-    const int o = 2 * static_cast<int>(std::lround(0.5 * (centre - 0.5 * (w - 1))));
-    return std::clamp(o, 0, size - w);
-  };
 
   const auto& pan = run.column("platform.angles[0]");
   const auto& tilt = run.column("platform.angles[1]");
@@ -108,7 +103,8 @@ TEST(Zhao2011RenderQuality, FastFramesMatchReferenceOnClosedLoopPoses) {
       const Eigen::Vector3d p_C = X_WC(t).inverse() * c.trajectory->at(t).p_W;
       const auto uv = p_C.z() > 0.0 ? optics.intrinsics.project(p_C) : std::nullopt;
       if (!uv) continue;  // behind the camera: the loop has nothing to window
-      const cv::Rect window(origin(uv->x(), a.cols), origin(uv->y(), a.rows), w, w);
+      const cv::Rect window(estimation::ZhaoVisionBlock::window_origin(uv->x(), w, a.cols),
+                            estimation::ZhaoVisionBlock::window_origin(uv->y(), w, a.rows), w, w);
       ++windowed;
       estimation::ImageMoments ma, mb;
       ASSERT_EQ(front_end.process(a(window), ma), estimation::FrontEndStatus::kOk);
