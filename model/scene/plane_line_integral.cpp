@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "model/scene/renderer.hpp"
+#include "model/scene/row_parallel.hpp"
 
 namespace saccade::model::scene {
 
@@ -119,6 +120,9 @@ using Rgba = Eigen::Array4f;
 // this: a slanted piece and its middle row differ in where they cross a horizontal edge by at
 // most one row, under a defocus disc of about a texel (docs/renderer.md, "Fast mode").
 constexpr float kMaxPieceRows = 2.0f;
+// At most 8 pieces (a pixel sweeping more than 16 texture rows in one exposure takes each
+// piece along its middle row), like the reference's 8 sub-exposures of the shipped configs.
+constexpr int kMaxPieces = 8;
 
 // A prefix-sum table in one of the two layouts: E floats an entry (4: RGBA, value Rgba; 1: one
 // channel's plane, value float).
@@ -160,9 +164,6 @@ struct Table {
   // kMaxPieceRows texture rows.
   Value segment_mean(float u0, float v0, float u1, float v1) const {
     const float du = u1 - u0, dv = v1 - v0;
-    // At most 8 pieces (a pixel sweeping more than 16 texture rows in one exposure takes each
-    // piece along its middle row), like the reference's 8 sub-exposures of the shipped configs.
-    constexpr int kMaxPieces = 8;
     const int pieces = std::min(kMaxPieces, 1 + static_cast<int>(std::abs(dv) / kMaxPieceRows));
     const float half = std::max(0.5f, 0.5f * std::abs(du) / static_cast<float>(pieces));
     if (pieces == 1) return row_mean(u0 + 0.5f * du, v0 + 0.5f * dv, half);
@@ -184,14 +185,17 @@ Table<E> table_of(const cv::Mat& m, const PrefilteredPlaneTexture& t) {
 // one-piece test, indices and weights as the portable loop in integrate_plane, and the eight
 // prefix-sum loads as gathers from the three planes (one buffer; lane l reads the plane of
 // column c + l's filter). Writes m for one-piece pixels and 0 for the others, the segment ends
-// of every pixel, and general[c] = 1 where a seen pixel's segment crosses texture rows (the
-// caller takes those along segment_mean). n is a multiple of 8 (the buffers are padded).
+// of every pixel, and bit l of general[c / 8] where pixel c + l is seen and its segment crosses
+// texture rows (the caller takes those along segment_mean). The one-channel row takes a block
+// with such a pixel along segment_mean's pieces itself, 8 lanes at a time, and clears its bits.
+// n is a multiple of 8 (the buffers are padded).
 struct PlaneRow {
   const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
   const float* h1;
   const float* x;  // ray (x, y, 1) of each pixel
   const float* y;
   int n;
+  int width;                  // pixels of the image row (<= n; kRgba writes only these)
   const float* base;          // planes() data
   std::int32_t offset[2];     // plane start (floats) of even and odd columns' channels
   std::int32_t stride;        // floats from one padded row to the next
@@ -229,7 +233,10 @@ SACCADE_AVX2 inline __m256 lerp_gather_avx2(const float* base, __m256i idx, __m2
 }
 
 // kRgba: the same for the RGBA table (offsets unused, stride in floats, 4 floats an entry); out
-// then holds 4 floats a pixel, the two entries a lerp needs are one 32-byte load per pixel.
+// is then the RGB image row (3 floats a pixel, `width` pixels: each pixel's RGBA is one 16-byte
+// store whose fourth float the next pixel overwrites; the row's last pixel is stored as three
+// floats, so nothing beyond the row is touched). The two entries a lerp needs are one 32-byte
+// load per pixel.
 template <bool kRgba>
 SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1,
                                  std::uint8_t* general) {
@@ -264,7 +271,7 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
     _mm256_storeu_ps(v1 + c, V1);
     const __m256 one_piece = _mm256_and_ps(_mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(V1, V0)), max_rows, _CMP_LT_OQ), seen);
     const int general_bits = _mm256_movemask_ps(_mm256_andnot_ps(one_piece, seen));
-    for (int l = 0; l < 8; ++l) general[c + l] = static_cast<std::uint8_t>((general_bits >> l) & 1);
+    general[c / 8] = static_cast<std::uint8_t>(general_bits);
     const __m256 half = _mm256_max_ps(half_v, _mm256_mul_ps(half_v, _mm256_andnot_ps(sign, _mm256_sub_ps(U1, U0))));
     const __m256 um = _mm256_mul_ps(half_v, _mm256_add_ps(U0, U1)), vm = _mm256_mul_ps(half_v, _mm256_add_ps(V0, V1));
     const __m256 a = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_sub_ps(um, half), half_v), zero), cols);
@@ -292,9 +299,15 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
       _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[0] + 3 * q.stride), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(q.base + ga[7] + 3 * q.stride), _MM_HINT_T0);
       for (int l = 0; l < 8; ++l) {
-        float* o = out + 4 * (c + l);
+        if (c + l >= q.width) break;
+        float* o = out + 3 * (c + l);
+        const bool last = c + l == q.width - 1;
         if (one_l[l] == 0.0f) {
-          _mm_storeu_ps(o, _mm_setzero_ps());
+          if (last) {
+            o[0] = o[1] = o[2] = 0.0f;
+          } else {
+            _mm_storeu_ps(o, _mm_setzero_ps());
+          }
           continue;
         }
         const float* r0 = q.base + ga[l];
@@ -304,8 +317,57 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
         const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride), pb1 = _mm256_loadu_ps(s0 + q.stride);
         const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
         const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
-        _mm_storeu_ps(o, _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l])));
+        const __m128 m = _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l]));
+        if (last) {
+          alignas(16) float rgba[4];
+          _mm_store_ps(rgba, m);
+          std::copy_n(rgba, 3, o);
+        } else {
+          _mm_storeu_ps(o, m);
+        }
       }
+      continue;
+    }
+    if (general_bits != 0) {
+      // Some segment of the block crosses texture rows (a fast rotation, e.g. a saccade):
+      // segment_mean's pieces for all 8 lanes (a one-piece lane is its one piece), the same
+      // arithmetic up to rounding, the lanes' piece counts masked.
+      const __m256 du = _mm256_sub_ps(U1, U0), dv = _mm256_sub_ps(V1, V0);
+      const __m256i pieces = _mm256_min_epi32(
+          _mm256_add_epi32(_mm256_cvttps_epi32(_mm256_div_ps(_mm256_andnot_ps(sign, dv), max_rows)), _mm256_set1_epi32(1)),
+          _mm256_set1_epi32(kMaxPieces));
+      const __m256 pieces_f = _mm256_cvtepi32_ps(pieces);
+      const __m256 half_p = _mm256_max_ps(half_v, _mm256_div_ps(_mm256_mul_ps(half_v, _mm256_andnot_ps(sign, du)), pieces_f));
+      const __m256 a_off = _mm256_sub_ps(half_v, half_p), b_off = _mm256_add_ps(half_p, half_v);
+      alignas(32) std::int32_t count[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(count), pieces);
+      const int seen_bits = _mm256_movemask_ps(seen);
+      int most = 1;
+      for (int l = 0; l < 8; ++l) {
+        if ((seen_bits >> l) & 1) most = std::max(most, count[l]);
+      }
+      __m256 sum = zero;
+      for (int k = 0; k < most; ++k) {
+        const __m256 s = _mm256_div_ps(_mm256_set1_ps(static_cast<float>(k) + 0.5f), pieces_f);
+        const __m256 uc = _mm256_fmadd_ps(s, du, U0), vc = _mm256_fmadd_ps(s, dv, V0);
+        const __m256 pa = clamp_avx2(_mm256_add_ps(uc, a_off), zero, cols), pb = clamp_avx2(_mm256_add_ps(uc, b_off), zero, cols);
+        const __m256 py = clamp_avx2(_mm256_add_ps(vc, one_v), zero, rows1);
+        const __m256i pia = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(pa), izero), last_i);
+        const __m256i pib = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(pb), izero), last_i);
+        const __m256i pj = _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(py), izero), last_j);
+        const __m256 pfa = _mm256_sub_ps(pa, _mm256_cvtepi32_ps(pia)), pfb = _mm256_sub_ps(pb, _mm256_cvtepi32_ps(pib));
+        const __m256 pwy = _mm256_sub_ps(py, _mm256_cvtepi32_ps(pj));
+        const __m256i prow = _mm256_add_epi32(offsets, _mm256_mullo_epi32(pj, stride));
+        const __m256i pga = _mm256_add_epi32(prow, pia), pgb = _mm256_add_epi32(prow, pib);
+        const __m256 d0 = _mm256_sub_ps(lerp_gather_avx2(q.base, pgb, pfb), lerp_gather_avx2(q.base, pga, pfa));
+        const __m256 d1 = _mm256_sub_ps(lerp_gather_avx2(q.base, _mm256_add_epi32(pgb, stride), pfb),
+                                        lerp_gather_avx2(q.base, _mm256_add_epi32(pga, stride), pfa));
+        const __m256 active = _mm256_castsi256_ps(_mm256_cmpgt_epi32(pieces, _mm256_set1_epi32(k)));
+        sum = _mm256_add_ps(sum, _mm256_and_ps(_mm256_fmadd_ps(pwy, _mm256_sub_ps(d1, d0), d0), active));
+      }
+      const __m256 piece_scale = _mm256_div_ps(_mm256_mul_ps(half_shade, reciprocal_avx2(half_p)), pieces_f);
+      _mm256_storeu_ps(out + c, _mm256_and_ps(_mm256_mul_ps(sum, piece_scale), seen));
+      general[c / 8] = 0;
       continue;
     }
     const __m256i row0 = _mm256_add_epi32(offsets, _mm256_mullo_epi32(j, stride));
@@ -346,7 +408,7 @@ void set_plane_simd(bool enabled) { plane_simd.store(enabled, std::memory_order_
 }  // namespace internal
 
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start, const Eigen::Matrix3d& map_end,
-                     const PixelRays& rays, float shade, cv::Mat& radiance, std::optional<SensorOutput> mosaic) {
+                     const PixelRays& rays, float shade, cv::Mat& radiance, std::optional<SensorOutput> mosaic, int threads) {
   const SensorOutput pattern = mosaic.value_or(SensorOutput::kBgr);
   const bool one_channel = pattern != SensorOutput::kBgr;
   const int rows = rays.height(), cols = rays.width();
@@ -362,10 +424,6 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   // segment crosses a texture row take the general path (segment_mean).
   const size_t n = static_cast<size_t>(cols);
   const size_t n8 = (n + 7) / 8 * 8;  // the AVX2 row's padding
-  std::vector<float> x(n8), y(n8), u0(n8), v0(n8), u1(n8), v1(n8), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
-  std::vector<float> row_out(n8);
-  std::vector<std::uint8_t> general(n8);
-  std::vector<std::int32_t> ia(n), ib(n), jr(n);
   const float colsf = static_cast<float>(texture.cols()), rowsf = static_cast<float>(texture.rows());
   const int last_i = texture.cols() - 1, last_j = texture.rows();
   // Only the layout this image needs is made (PrefilteredPlaneTexture makes each on first use).
@@ -381,140 +439,160 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   const std::ptrdiff_t plane_stride = plane_table[0].stride;
 #if defined(SACCADE_PLANE_AVX2)
   const bool avx2 = cpu_has_avx2_fma();
-  Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
-  PlaneRow avx2_row{};
-  if (avx2) {
-    const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
-    avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), base, {0, 0},
-                static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
-                kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
-  }
-  std::vector<float> row_rgba(avx2 && !one_channel ? 4 * n8 : 0);
+  const Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
 #endif
-  for (int r = 0; r < rows; ++r) {
-    if (rays.affine()) {
-      for (size_t c = 0; c < n; ++c) x[c] = static_cast<float>(c), y[c] = static_cast<float>(r);
-    } else {
-      const auto* xy = rays.xy().ptr<cv::Vec2f>(r);
-      for (size_t c = 0; c < n; ++c) x[c] = xy[c][0], y[c] = xy[c][1];
-    }
+  // Rows [row_begin, row_end) with their own scratch rows (parallel_rows: a row's result
+  // depends on nothing but the row).
+  auto rows_part = [&](int row_begin, int row_end) {
+    std::vector<float> x(n8), y(n8), u0(n8), v0(n8), u1(n8), v1(n8), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
+    std::vector<float> row_out(n8);
+    std::vector<std::uint8_t> general(n8 / 8);
+    std::vector<std::int32_t> ia(n), ib(n), jr(n);
 #if defined(SACCADE_PLANE_AVX2)
-    if (avx2 && !one_channel) {
-      for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
-      plane_row_avx2<true>(avx2_row, row_rgba.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
-      float* out = radiance.ptr<float>(r);
-      for (size_t c = 0; c < n; ++c) {
-        if (general[c]) {
+    PlaneRow avx2_row{};
+    if (avx2) {
+      const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
+      avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), cols, base, {0, 0},
+                  static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
+                  kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
+    }
+#endif
+    // Pinhole rays: x is the column (padding lanes: any seen point), y the row.
+    if (rays.affine()) {
+      for (size_t c = 0; c < n8; ++c) x[c] = static_cast<float>(std::min(c, n - 1));
+    }
+    for (int r = row_begin; r < row_end; ++r) {
+      if (rays.affine()) {
+        std::fill(y.begin(), y.end(), static_cast<float>(r));
+      } else {
+        const auto* xy = rays.xy().ptr<cv::Vec2f>(r);
+        for (size_t c = 0; c < n; ++c) x[c] = xy[c][0], y[c] = xy[c][1];
+        for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
+      }
+#if defined(SACCADE_PLANE_AVX2)
+      // Pixels whose segment crosses texture rows (the AVX2 row's general bits) take segment_mean.
+      auto for_each_general = [&](auto&& take) {
+        for (size_t b = 0; b < n8 / 8; ++b) {
+          for (unsigned bits = general[b]; bits != 0; bits &= bits - 1) {
+            const size_t c = 8 * b + static_cast<size_t>(__builtin_ctz(bits));
+            if (c < n) take(c);
+          }
+        }
+      };
+      if (avx2 && !one_channel) {
+        float* out = radiance.ptr<float>(r);
+        plane_row_avx2<true>(avx2_row, out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        for_each_general([&](size_t c) {
           const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
           for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];
-        } else {
-          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = row_rgba[4 * c + k];
-        }
+        });
+        continue;
       }
-      continue;
-    }
-    if (avx2) {
-      for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
-      const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
-      const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
-      avx2_row.offset[0] = channel_of[0] * plane_floats;
-      avx2_row.offset[1] = channel_of[1] * plane_floats;
-      plane_row_avx2<false>(avx2_row, row_out.data(), u0.data(), v0.data(), u1.data(), v1.data(), general.data());
-      float* out = radiance.ptr<float>(r);
-      for (size_t c = 0; c < n; ++c) {
-        out[c] = general[c] ? plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade
-                            : row_out[c];
+      if (avx2) {
+        const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
+        const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
+        avx2_row.offset[0] = channel_of[0] * plane_floats;
+        avx2_row.offset[1] = channel_of[1] * plane_floats;
+        // Straight into the image row when it holds whole blocks of 8.
+        float* out = radiance.ptr<float>(r);
+        float* block_out = n8 == n ? out : row_out.data();
+        plane_row_avx2<false>(avx2_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        if (block_out != out) std::copy_n(row_out.begin(), n, out);
+        for_each_general([&](size_t c) {
+          out[c] = plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+        });
+        continue;
       }
-      continue;
-    }
 #endif
-    // Eigen array expressions: vectorised explicitly (packet min/max/select/casts).
-    using Row = Eigen::Map<Eigen::ArrayXf>;
-    using IntRow = Eigen::Map<Eigen::Array<std::int32_t, Eigen::Dynamic, 1>>;
-    const auto N = static_cast<Eigen::Index>(n);
-    const Row X(x.data(), N), Y(y.data(), N);
-    Row U0(u0.data(), N), V0(v0.data(), N), U1(u1.data(), N), V1(v1.data(), N), seen_r(seen.data(), N);
-    Row one_r(one_piece.data(), N), fa_r(fa.data(), N), fb_r(fb.data(), N), wy_r(wy.data(), N), scale_r(scale.data(), N);
-    IntRow ia_r(ia.data(), N), ib_r(ib.data(), N), jr_r(jr.data(), N);
-    // w = third coordinate at both ends (kept in scale_r and wy_r for a moment).
-    scale_r = H0(2, 0) * X + H0(2, 1) * Y + H0(2, 2);
-    wy_r = H1(2, 0) * X + H1(2, 1) * Y + H1(2, 2);
-    seen_r = (scale_r > kMinW && wy_r > kMinW).cast<float>();
-    scale_r = scale_r.max(kMinW).inverse();
-    wy_r = wy_r.max(kMinW).inverse();
-    U0 = ((H0(0, 0) * X + H0(0, 1) * Y + H0(0, 2)) * scale_r).max(-limit).min(limit);
-    V0 = ((H0(1, 0) * X + H0(1, 1) * Y + H0(1, 2)) * scale_r).max(-limit).min(limit);
-    U1 = ((H1(0, 0) * X + H1(0, 1) * Y + H1(0, 2)) * wy_r).max(-limit).min(limit);
-    V1 = ((H1(1, 0) * X + H1(1, 1) * Y + H1(1, 2)) * wy_r).max(-limit).min(limit);
-    // row_mean's arithmetic for the one-piece case (|dv| < 1): centre (um, vm), half-length.
-    one_r = ((V1 - V0).abs() < kMaxPieceRows).select(seen_r, 0.0f);
-    scale_r = (0.5f * (U1 - U0).abs()).max(0.5f);   // half
-    fa_r = (0.5f * (U0 + U1) - scale_r + 0.5f).max(0.0f).min(colsf);  // a
-    fb_r = (0.5f * (U0 + U1) + scale_r + 0.5f).max(0.0f).min(colsf);  // b
-    wy_r = (0.5f * (V0 + V1) + 1.0f).max(0.0f).min(rowsf + 1.0f);     // padded row coordinate
-    ia_r = fa_r.cast<std::int32_t>().min(last_i);
-    ib_r = fb_r.cast<std::int32_t>().min(last_i);
-    jr_r = wy_r.cast<std::int32_t>().min(last_j);
-    fa_r -= ia_r.cast<float>();
-    fb_r -= ib_r.cast<float>();
-    wy_r -= jr_r.cast<float>();
-    scale_r = (0.5f * shade) / scale_r;
-    float* out = radiance.ptr<float>(r);
-    if (one_channel) {
-      // One channel a pixel: the filter's, from its plane.
-      const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
-      const std::array<const float*, 2> plane_of{plane_table[static_cast<size_t>(channel_of[0])].base,
-                                                 plane_table[static_cast<size_t>(channel_of[1])].base};
+      // Eigen array expressions: vectorised explicitly (packet min/max/select/casts).
+      using Row = Eigen::Map<Eigen::ArrayXf>;
+      using IntRow = Eigen::Map<Eigen::Array<std::int32_t, Eigen::Dynamic, 1>>;
+      const auto N = static_cast<Eigen::Index>(n);
+      const Row X(x.data(), N), Y(y.data(), N);
+      Row U0(u0.data(), N), V0(v0.data(), N), U1(u1.data(), N), V1(v1.data(), N), seen_r(seen.data(), N);
+      Row one_r(one_piece.data(), N), fa_r(fa.data(), N), fb_r(fb.data(), N), wy_r(wy.data(), N), scale_r(scale.data(), N);
+      IntRow ia_r(ia.data(), N), ib_r(ib.data(), N), jr_r(jr.data(), N);
+      // w = third coordinate at both ends (kept in scale_r and wy_r for a moment).
+      scale_r = H0(2, 0) * X + H0(2, 1) * Y + H0(2, 2);
+      wy_r = H1(2, 0) * X + H1(2, 1) * Y + H1(2, 2);
+      seen_r = (scale_r > kMinW && wy_r > kMinW).cast<float>();
+      scale_r = scale_r.max(kMinW).inverse();
+      wy_r = wy_r.max(kMinW).inverse();
+      U0 = ((H0(0, 0) * X + H0(0, 1) * Y + H0(0, 2)) * scale_r).max(-limit).min(limit);
+      V0 = ((H0(1, 0) * X + H0(1, 1) * Y + H0(1, 2)) * scale_r).max(-limit).min(limit);
+      U1 = ((H1(0, 0) * X + H1(0, 1) * Y + H1(0, 2)) * wy_r).max(-limit).min(limit);
+      V1 = ((H1(1, 0) * X + H1(1, 1) * Y + H1(1, 2)) * wy_r).max(-limit).min(limit);
+      // row_mean's arithmetic for the one-piece case (|dv| < 1): centre (um, vm), half-length.
+      one_r = ((V1 - V0).abs() < kMaxPieceRows).select(seen_r, 0.0f);
+      scale_r = (0.5f * (U1 - U0).abs()).max(0.5f);   // half
+      fa_r = (0.5f * (U0 + U1) - scale_r + 0.5f).max(0.0f).min(colsf);  // a
+      fb_r = (0.5f * (U0 + U1) + scale_r + 0.5f).max(0.0f).min(colsf);  // b
+      wy_r = (0.5f * (V0 + V1) + 1.0f).max(0.0f).min(rowsf + 1.0f);     // padded row coordinate
+      ia_r = fa_r.cast<std::int32_t>().min(last_i);
+      ib_r = fb_r.cast<std::int32_t>().min(last_i);
+      jr_r = wy_r.cast<std::int32_t>().min(last_j);
+      fa_r -= ia_r.cast<float>();
+      fb_r -= ib_r.cast<float>();
+      wy_r -= jr_r.cast<float>();
+      scale_r = (0.5f * shade) / scale_r;
+      float* out = radiance.ptr<float>(r);
+      if (one_channel) {
+        // One channel a pixel: the filter's, from its plane.
+        const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
+        const std::array<const float*, 2> plane_of{plane_table[static_cast<size_t>(channel_of[0])].base,
+                                                   plane_table[static_cast<size_t>(channel_of[1])].base};
+        for (size_t c = 0; c < n; ++c) {
+          float m;
+          const int k = channel_of[c & 1];
+          if (c + 32 < n) {  // the table rows are streamed from far memory: ask for them early
+            const float* ahead = plane_of[c & 1] + jr[c + 32] * plane_stride + ia[c + 32];
+            __builtin_prefetch(ahead);
+            __builtin_prefetch(ahead + plane_stride);
+          }
+          if (one_piece[c] != 0.0f) {
+            const float* r0 = plane_of[c & 1] + jr[c] * plane_stride;
+            const float* r1 = r0 + plane_stride;
+            const float d0 = (r0[ib[c]] + fb[c] * (r0[ib[c] + 1] - r0[ib[c]])) - (r0[ia[c]] + fa[c] * (r0[ia[c] + 1] - r0[ia[c]]));
+            const float d1 = (r1[ib[c]] + fb[c] * (r1[ib[c] + 1] - r1[ib[c]])) - (r1[ia[c]] + fa[c] * (r1[ia[c] + 1] - r1[ia[c]]));
+            m = (d0 + wy[c] * (d1 - d0)) * scale[c];
+          } else if (seen[c] != 0.0f) {
+            m = plane_table[static_cast<size_t>(k)].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+          } else {
+            m = 0.0f;
+          }
+          out[c] = m;
+        }
+        continue;
+      }
       for (size_t c = 0; c < n; ++c) {
-        float m;
-        const int k = channel_of[c & 1];
-        if (c + 32 < n) {  // the table rows are streamed from far memory: ask for them early
-          const float* ahead = plane_of[c & 1] + jr[c + 32] * plane_stride + ia[c + 32];
+        Rgba m;
+        if (c + 16 < n && table) {  // the table rows are streamed from far memory: ask for them early
+          const float* ahead = table + jr[c + 16] * stride + 4 * ia[c + 16];
           __builtin_prefetch(ahead);
-          __builtin_prefetch(ahead + plane_stride);
+          __builtin_prefetch(ahead + stride);
         }
         if (one_piece[c] != 0.0f) {
-          const float* r0 = plane_of[c & 1] + jr[c] * plane_stride;
-          const float* r1 = r0 + plane_stride;
-          const float d0 = (r0[ib[c]] + fb[c] * (r0[ib[c] + 1] - r0[ib[c]])) - (r0[ia[c]] + fa[c] * (r0[ia[c] + 1] - r0[ia[c]]));
-          const float d1 = (r1[ib[c]] + fb[c] * (r1[ib[c] + 1] - r1[ib[c]])) - (r1[ia[c]] + fa[c] * (r1[ia[c] + 1] - r1[ia[c]]));
+          const float* r0 = table + jr[c] * stride;
+          const float* r1 = r0 + stride;
+          const Rgba a0 = Eigen::Map<const Rgba>(r0 + 4 * ia[c]), a0n = Eigen::Map<const Rgba>(r0 + 4 * ia[c] + 4);
+          const Rgba b0 = Eigen::Map<const Rgba>(r0 + 4 * ib[c]), b0n = Eigen::Map<const Rgba>(r0 + 4 * ib[c] + 4);
+          const Rgba a1 = Eigen::Map<const Rgba>(r1 + 4 * ia[c]), a1n = Eigen::Map<const Rgba>(r1 + 4 * ia[c] + 4);
+          const Rgba b1 = Eigen::Map<const Rgba>(r1 + 4 * ib[c]), b1n = Eigen::Map<const Rgba>(r1 + 4 * ib[c] + 4);
+          const Rgba d0 = (b0 + fb[c] * (b0n - b0)) - (a0 + fa[c] * (a0n - a0));
+          const Rgba d1 = (b1 + fb[c] * (b1n - b1)) - (a1 + fa[c] * (a1n - a1));
           m = (d0 + wy[c] * (d1 - d0)) * scale[c];
         } else if (seen[c] != 0.0f) {
-          m = plane_table[static_cast<size_t>(k)].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
+          m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
         } else {
-          m = 0.0f;
+          m = Rgba::Zero();
         }
-        out[c] = m;
+        out[3 * c] = m[0];
+        out[3 * c + 1] = m[1];
+        out[3 * c + 2] = m[2];
       }
-      continue;
     }
-    for (size_t c = 0; c < n; ++c) {
-      Rgba m;
-      if (c + 16 < n && table) {  // the table rows are streamed from far memory: ask for them early
-        const float* ahead = table + jr[c + 16] * stride + 4 * ia[c + 16];
-        __builtin_prefetch(ahead);
-        __builtin_prefetch(ahead + stride);
-      }
-      if (one_piece[c] != 0.0f) {
-        const float* r0 = table + jr[c] * stride;
-        const float* r1 = r0 + stride;
-        const Rgba a0 = Eigen::Map<const Rgba>(r0 + 4 * ia[c]), a0n = Eigen::Map<const Rgba>(r0 + 4 * ia[c] + 4);
-        const Rgba b0 = Eigen::Map<const Rgba>(r0 + 4 * ib[c]), b0n = Eigen::Map<const Rgba>(r0 + 4 * ib[c] + 4);
-        const Rgba a1 = Eigen::Map<const Rgba>(r1 + 4 * ia[c]), a1n = Eigen::Map<const Rgba>(r1 + 4 * ia[c] + 4);
-        const Rgba b1 = Eigen::Map<const Rgba>(r1 + 4 * ib[c]), b1n = Eigen::Map<const Rgba>(r1 + 4 * ib[c] + 4);
-        const Rgba d0 = (b0 + fb[c] * (b0n - b0)) - (a0 + fa[c] * (a0n - a0));
-        const Rgba d1 = (b1 + fb[c] * (b1n - b1)) - (a1 + fa[c] * (a1n - a1));
-        m = (d0 + wy[c] * (d1 - d0)) * scale[c];
-      } else if (seen[c] != 0.0f) {
-        m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
-      } else {
-        m = Rgba::Zero();
-      }
-      out[3 * c] = m[0];
-      out[3 * c + 1] = m[1];
-      out[3 * c + 2] = m[2];
-    }
-  }
+  };
+  parallel_rows(rows, threads, rows_part);
 }
 
 }  // namespace saccade::model::scene
