@@ -8,6 +8,7 @@
 #include "systems/oike2007/oike_experiments.hpp"
 #include "systems/identification/motor_excitation.hpp"
 #include "systems/step/step_response.hpp"
+#include "systems/zhao2011/dof_sweep_experiment.hpp"
 #include "systems/zhao2011/zhao2011_experiment.hpp"
 
 namespace saccade::systems {
@@ -24,6 +25,7 @@ const std::map<std::string, Factory>& factories() {
       {"oike2007_focus_calibration", oike2007::make_oike2007_focus_calibration_experiment},
       {"motor_excitation", make_motor_excitation_experiment},
       {"zhao2011", make_zhao2011_experiment},
+      {"zhao2011_dof_sweep", make_zhao2011_dof_sweep_experiment},
   };
   return kinds;
 }

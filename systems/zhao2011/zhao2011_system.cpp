@@ -75,14 +75,8 @@ std::array<double, 3> three(const ConfigNode& node, std::string_view key, double
 
 int Zhao2011Config::camera_for_depth(double z) const { return model::optics::camera_for_depth(z, switching_points); }
 
-Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
-  Zhao2011Config c;
+void read_zhao2011_imaging(const ConfigNode& root, Zhao2011Config& c) {
   c.name = std::filesystem::path(root.file()).stem().string();
-  c.duration = root.get<double>("duration_s");
-  if (!(c.duration > 0.0)) root.fail("duration_s", "must be > 0");
-  c.acquisition = root.get_or<double>("acquisition_s", c.acquisition);
-  if (!(c.acquisition >= 0.0 && c.acquisition < c.duration)) root.fail("acquisition_s", "must be in [0, duration_s)");
-
   const ConfigNode head = root.child("camera_head");
   if (head.has("file")) {
     const std::string file = head.resolve_path(head.get<std::string>("file"));
@@ -95,8 +89,6 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
     return model::optics::switching_points_in_force(c.head->error_model(), c.head->switching_points);
   });
   c.breakpoints = model::optics::weight_breakpoints(c.switching_points);  // eq. (17)-(20)
-
-  c.trajectory = parse_trajectory(root.child("trajectory"), c.trajectory_description);
 
   if (const auto scene = root.optional_child("scene")) {
     // The flat keys of earlier configs; the background: mapping is every system's (docs/configs.md).
@@ -118,8 +110,6 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   const double rate = camera.get<double>("frame_rate");
   if (!(rate > 0.0)) camera.fail("frame_rate", "must be > 0");
   c.frame_period = 1.0 / rate;
-  (void)model::config::checked_samples(root, "duration_s", c.duration, c.frame_period, model::config::kMaxRecordSamples,
-                                       "frames (at camera.frame_rate)");
   c.exposure = camera.get<double>("exposure");
   if (!(c.exposure > 0.0 && c.exposure <= c.frame_period)) camera.fail("exposure", "must be in (0, 1 / frame_rate]");
   c.sensor.width = c.head->head.camera(1).intrinsics.width();
@@ -150,6 +140,18 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
     });
     vision->build("window_px", [&] { (void)estimation::ZhaoVisionBlock(c.vision); });
   }
+}
+
+Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
+  Zhao2011Config c;
+  read_zhao2011_imaging(root, c);
+  c.duration = root.get<double>("duration_s");
+  if (!(c.duration > 0.0)) root.fail("duration_s", "must be > 0");
+  c.acquisition = root.get_or<double>("acquisition_s", c.acquisition);
+  if (!(c.acquisition >= 0.0 && c.acquisition < c.duration)) root.fail("acquisition_s", "must be in [0, duration_s)");
+  (void)model::config::checked_samples(root, "duration_s", c.duration, c.frame_period, model::config::kMaxRecordSamples,
+                                       "frames (at camera.frame_rate)");
+  c.trajectory = parse_trajectory(root.child("trajectory"), c.trajectory_description);
 
   c.controller.period = c.frame_period;
   c.controller.breakpoints = c.breakpoints;

@@ -83,6 +83,11 @@ struct Zhao2011Config {
 
 /// Reads the experiment config. @throws model::config::ConfigError naming file and key.
 Zhao2011Config parse_zhao2011_config(const model::config::ConfigNode& root);
+/// Reads the imaging part of a config into `c`: name, camera_head (switching points and
+/// breakpoints), scene.background, camera (frame rate, exposure, sensor), render and vision;
+/// what every experiment that renders the head's cameras shares (parse_zhao2011_config, the
+/// depth-of-field sweep). @throws model::config::ConfigError naming file and key.
+void read_zhao2011_imaging(const model::config::ConfigNode& root, Zhao2011Config& c);
 
 /// The four frames of one strip instant and what the tracker made of them.
 struct StripFrame {
