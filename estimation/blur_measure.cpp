@@ -33,10 +33,11 @@ void for_each_in_ring(const cv::Mat& image, const Eigen::Vector2d& c, double r_m
   }
 }
 
-double median(std::vector<double>& v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+// The q-quantile (0 <= q <= 1) of v, by partial sort.
+double quantile(std::vector<double>& v, double q) {
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size()))));
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
 }
 
 }  // namespace
@@ -75,8 +76,10 @@ double blur_diameter_from_variances(double variance_blurred, double variance_sha
 EdgeSpread measure_edge_spread(const cv::Mat& image, const Eigen::Vector2d& centre, double radius, const EdgeSpreadParams& p) {
   check_image(image, "measure_edge_spread");
   const double w = p.half_width_px;
-  if (!(w > 0.0) || p.sectors < 4 || !(p.bin_px > 0.0) || !(p.min_contrast >= 0.0) || !(p.sharp_variance_px2 >= 0.0)) {
-    throw std::invalid_argument("measure_edge_spread: half_width_px, bin_px > 0, sectors >= 4, min_contrast, sharp_variance_px2 >= 0");
+  if (!(w > 0.0) || p.sectors < 4 || !(p.bin_px > 0.0) || !(p.min_contrast >= 0.0) || !(p.sharp_variance_px2 >= 0.0) ||
+      !(p.max_outside_spread >= 0.0)) {
+    throw std::invalid_argument(
+        "measure_edge_spread: half_width_px, bin_px > 0, sectors >= 4, min_contrast, sharp_variance_px2, max_outside_spread >= 0");
   }
   if (!(radius > w) || !centre.allFinite()) throw std::invalid_argument("measure_edge_spread: radius must exceed half_width_px");
   const double r0 = radius - w, r1 = radius + w;
@@ -94,12 +97,16 @@ EdgeSpread measure_edge_spread(const cv::Mat& image, const Eigen::Vector2d& cent
   EdgeSpread out;
   for (size_t s = 0; s < lo.size(); ++s) {
     if (inside[s].empty() || outside[s].empty()) continue;
-    hi[s] = median(inside[s]);
-    lo[s] = median(outside[s]);
-    use[s] = std::abs(hi[s] - lo[s]) >= std::max(p.min_contrast, 1e-12);
+    hi[s] = quantile(inside[s], 0.5);
+    lo[s] = quantile(outside[s], 0.5);
+    const double contrast = std::abs(hi[s] - lo[s]);
+    const double spread = quantile(outside[s], 0.75) - quantile(outside[s], 0.25);
+    use[s] = contrast >= std::max(p.min_contrast, 1e-12) && spread <= p.max_outside_spread * contrast;
     if (use[s]) ++out.sectors_used;
   }
-  if (out.sectors_used * 4 < p.sectors) throw std::invalid_argument("measure_edge_spread: fewer than a quarter of the sectors have contrast");
+  if (out.sectors_used * 4 < p.sectors) {
+    throw std::invalid_argument("measure_edge_spread: fewer than a quarter of the sectors have contrast and a uniform outside");
+  }
   const int bins = static_cast<int>(std::ceil((r1 - r0) / p.bin_px));
   std::vector<double> sum(static_cast<size_t>(bins), 0.0), count(sum.size(), 0.0);
   for_each_in_ring(image, centre, r0, r1, [&](int x, int y, double r, double v) {

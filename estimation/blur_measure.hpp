@@ -21,7 +21,10 @@
 //    R - w and R - w/2 and between R + w/2 and R + w, R the rim radius guess, w the half
 //    width), so a shaded object on a textured background still gives an edge running from 1
 //    to 0. The normalised samples of all sectors, binned by radius in bins of `bin_px`, form
-//    the edge-spread function F(r) (oversampled, as in the slanted-edge method). The line
+//    the edge-spread function F(r) (oversampled, as in the slanted-edge method). A sector whose
+//    outside band is not uniform (its interquartile range above `max_outside_spread` of the
+//    sector's contrast: a background edge next to the rim) or whose contrast is below
+//    `min_contrast` is left out. The line
 //    spread function is -dF/dr; its mean is the measured rim radius, its variance is
 //        var = d^2 / 16 + var_0,
 //    d^2/16 being the blur disc's (the LSF of a uniform disc across a straight edge is
@@ -65,7 +68,7 @@ struct EdgeSpread {
   double rim_radius_px = 0.0;        ///< the LSF's mean: the measured object radius
   double lsf_variance_px2 = 0.0;     ///< var of the LSF
   double blur_diameter_px = 0.0;     ///< 4 sqrt(max(0, var - var_0))
-  int sectors_used = 0;              ///< sectors with a contrast above the threshold
+  int sectors_used = 0;              ///< sectors with enough contrast and a uniform outside band
   std::vector<double> radius_px;     ///< bin centres
   std::vector<double> esf;           ///< F(r) per bin (NaN where empty)
 };
@@ -75,6 +78,7 @@ struct EdgeSpreadParams {
   int sectors = 16;
   double bin_px = 0.25;
   double min_contrast = 10.0;     ///< smallest |inside - outside| of a sector (image units)
+  double max_outside_spread = 0.1;  ///< largest interquartile range of a sector's outside band / its contrast
   /// var_0: the renderer's blurred rim beyond the disc: the pixel coverage (1/12) and the disc
   /// kernel's pixel area (kRendererKernelVariancePx2); a camera's sharp rim: its own value.
   double sharp_variance_px2 = 1.0 / 12.0 + kRendererKernelVariancePx2;
@@ -83,7 +87,7 @@ struct EdgeSpreadParams {
 /// Measures the rim of the disc-shaped object centred at `centre` with rim radius about
 /// `radius` in `image` (one channel, CV_8U or CV_32F; convert colour to grey first).
 /// @throws std::invalid_argument if the image is empty or has several channels, radius or the
-///         parameters are out of range, or fewer than a quarter of the sectors have contrast
+///         parameters are out of range, or fewer than a quarter of the sectors can be used
 [[nodiscard]] EdgeSpread measure_edge_spread(const cv::Mat& image, const Eigen::Vector2d& centre, double radius,
                                              const EdgeSpreadParams& params = {});
 

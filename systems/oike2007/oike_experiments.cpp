@@ -13,6 +13,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "estimation/blur_measure.hpp"
 #include "model/optics/epipolar_geometry.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/simulator.hpp"
@@ -433,48 +434,120 @@ class ZoomFocusExperiment final : public Experiment {
     SimulationTimer clock;
     std::optional<view::SimulationView> live;
     if (const auto v = live_view()) live.emplace(*v, "Oike et al. 2007, Sec. 6.3: zoom and focus (saccade simulate)");
+    // Every frame is kept: Fig. 12's size and blur are measured in each.
+    std::vector<int> all_frames(static_cast<size_t>(config_.frames));
+    std::iota(all_frames.begin(), all_frames.end(), 0);
     const auto r = clock.time(config_.frames / config_.frame_rate, [&] {
-      return run_oike_system(config_, scene_, CouplingMethod::kRelativeReliability, strip_, live ? &*live : nullptr);
+      return run_oike_system(config_, scene_, CouplingMethod::kRelativeReliability, all_frames, live ? &*live : nullptr);
     });
     Summary summary;
     summary.title = "Oike et al. 2007, Sec. 6.3: zoom and focus control (left: without, right: with)";
     record_real_time_factor(summary, clock);
     std::string csv = "frame,true_distance_left,true_distance_right,true_size_px_left,true_size_px_right,"
                       "tracker_size_px_left,tracker_size_px_right,blur_px_left,blur_px_right,focal_length_left,"
-                      "focal_length_right,focus_distance_left,focus_distance_right\n";
-    std::array<std::vector<double>, 2> size, blur;
+                      "focal_length_right,focus_distance_left,focus_distance_right,edge_size_px_left,edge_size_px_right,"
+                      "edge_blur_px_left,edge_blur_px_right\n";
+    std::array<std::vector<double>, 2> size, blur, tracker_size, edge_size, edge_blur;
     const double ball_d = 2.0 * scene_.target.semi_axes().x();
+    // The sharp twin of every frame: the system's own camera blocks with the lens blur off,
+    // fed the recorded angles, rates, focal length and focus of that frame.
+    model::scene::RenderSettings sharp_settings = config_.render;
+    sharp_settings.defocus = false;
+    const auto sharp_renderer = std::make_shared<const model::scene::SceneRenderer>(scene_.scene, sharp_settings);
+    std::array<std::unique_ptr<model::scene::CameraRenderBlock>, 2> twin;
+    for (int i = 0; i < 2; ++i) {
+      twin[static_cast<size_t>(i)] = std::make_unique<model::scene::CameraRenderBlock>(sharp_renderer, fv_ptz_head(config_, i),
+                                                                                       fv_ptz_render_settings(config_, i));
+    }
+    const auto sharp_frame = [&](size_t k, size_t i) {
+      std::array<model::PortValue, 4> in;
+      in[0].vector = r.angles[k][i];
+      in[1].vector = r.rates[k][i];
+      in[2].vector = Eigen::VectorXd::Constant(1, r.focal_length[k][i]);
+      in[3].vector = Eigen::VectorXd::Constant(1, r.focus_distance[k][i]);
+      const std::array<const model::PortValue*, 4> ptr = {&in[0], &in[1], &in[2], &in[3]};
+      std::array<model::PortValue, 1> out;
+      model::OutputPorts y(out);
+      twin[i]->output(static_cast<double>(k) / config_.frame_rate, model::BlockState{}, model::InputPorts(ptr), y);
+      return out[0].frame;
+    };
     for (size_t k = 0; k < r.s.size(); ++k) {
       std::array<double, 2> sz{}, bl{};
+      std::array<Fig12ImageMeasures, 2> im{};
       for (size_t i = 0; i < 2; ++i) {
         const Fig12Measures m = fig12_measures(config_, ball_d, r.focal_length[k][i], r.focus_distance[k][i], r.true_distance[k][i]);
         sz[i] = m.size_px;
         bl[i] = m.blur_px;
+        im[i] = fig12_image_measures(config_, r.frames[k][i], sharp_frame(k, i), r.truth_px[k][i], m.size_px);
         size[i].push_back(sz[i]);
         blur[i].push_back(bl[i]);
+        tracker_size[i].push_back(r.size_px[k][i]);
+        edge_size[i].push_back(im[i].size_px);
+        edge_blur[i].push_back(im[i].blur_px);
       }
-      csv += fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f},{:.6f},{:.4f},{:.4f}\n", k,
+      csv += fmt::format("{},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f},{:.6f},{:.4f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f}\n", k,
                          r.true_distance[k][0], r.true_distance[k][1], sz[0], sz[1], r.size_px[k][0], r.size_px[k][1],
                          bl[0], bl[1], r.focal_length[k][0], r.focal_length[k][1], r.focus_distance[k][0],
-                         r.focus_distance[k][1]);
+                         r.focus_distance[k][1], im[0].size_px, im[1].size_px, im[0].blur_px, im[1].blur_px);
     }
     const char* names[2] = {"left", "right"};
+    // first, last, min, max over the frames where the value exists.
+    const auto stats = [](const std::vector<double>& v) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (double x : v) {
+        if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+      const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+      return nlohmann::json{{"first", num(v.front())}, {"last", num(v.back())}, {"min", num(lo)}, {"max", num(hi)}};
+    };
+    // rms and largest |measured - analytic| over the frames where both exist, and how many.
+    const auto difference = [](const std::vector<double>& measured, const std::vector<double>& analytic) {
+      double sq = 0.0, worst = 0.0;
+      int n = 0;
+      for (size_t k = 0; k < measured.size(); ++k) {
+        if (!std::isfinite(measured[k]) || !std::isfinite(analytic[k])) continue;
+        const double d = measured[k] - analytic[k];
+        sq += d * d;
+        worst = std::max(worst, std::abs(d));
+        ++n;
+      }
+      return nlohmann::json{{"rms_px", n ? std::sqrt(sq / n) : 0.0}, {"max_abs_px", worst}, {"frames", n}};
+    };
     for (size_t i = 0; i < 2; ++i) {
       double lo = size[i][0], hi = size[i][0];
       for (double s : size[i]) lo = std::min(lo, s), hi = std::max(hi, s);
       summary.figures["size_px"][names[i]] = {{"first", size[i].front()}, {"last", size[i].back()}, {"min", lo}, {"max", hi}};
       summary.figures["blur_px"][names[i]] = {{"first", blur[i].front()}, {"last", blur[i].back()}};
+      summary.figures["tracker_size_px"][names[i]] = stats(tracker_size[i]);
+      summary.figures["edge_size_px"][names[i]] = stats(edge_size[i]);
+      summary.figures["edge_blur_px"][names[i]] = stats(edge_blur[i]);
+      summary.figures["measured_vs_analytic"][names[i]] = {{"tracker_size", difference(tracker_size[i], size[i])},
+                                                           {"edge_size", difference(edge_size[i], size[i])},
+                                                           {"edge_blur", difference(edge_blur[i], blur[i])}};
     }
+    summary.notes.push_back(
+        "size_px, blur_px: analytic (f D / (z delta), the thin lens's c(z) / delta). tracker_size_px: the K-means "
+        "tracker's ellipse (4 det(Sigma)^(1/4)). edge_size_px, edge_blur_px: the ball's rim diameter and blur-disc "
+        "diameter measured by edge spread in each rendered frame, the blur against the frame's twin rendered without "
+        "lens blur (docs/oike2007.md).");
     summary.figures["central_third_fraction"] = central_third_fraction(config_, r);
     write_file_atomically(out / "log.csv", csv);
     model::io::Figure fig;
     fig.title = "Target size and blur per frame";
     const auto x = frame_axis(r.s.size());
-    fig.panels.push_back({"image size of the ball", "frame", "diameter [px]",
-                          {{x, size[0], "left (no control)", "lines"}, {x, size[1], "right (zoom-focus control)", "lines"}},
+    fig.panels.push_back({"image size of the ball (lines: analytic; points: measured in the frames)", "frame", "diameter [px]",
+                          {{x, size[0], "left (no control)", "lines lc rgb '#1f77b4'"},
+                           {x, size[1], "right (zoom-focus control)", "lines lc rgb '#d62728'"},
+                           {x, tracker_size[0], "left, tracker ellipse", "points pt 6 lc rgb '#1f77b4'"},
+                           {x, tracker_size[1], "right, tracker ellipse", "points pt 6 lc rgb '#d62728'"},
+                           {x, edge_size[0], "left, edge spread", "points pt 7 ps 0.6 lc rgb '#1f77b4'"},
+                           {x, edge_size[1], "right, edge spread", "points pt 7 ps 0.6 lc rgb '#d62728'"}},
                           false, false, ""});
-    fig.panels.push_back({"blur circle at the ball", "frame", "diameter [px]",
-                          {{x, blur[0], "left (no control)", "lines"}, {x, blur[1], "right (zoom-focus control)", "lines"}},
+    fig.panels.push_back({"blur circle at the ball (lines: thin lens; points: edge spread in the frames)", "frame", "diameter [px]",
+                          {{x, blur[0], "left (no control)", "lines lc rgb '#1f77b4'"},
+                           {x, blur[1], "right (zoom-focus control)", "lines lc rgb '#d62728'"},
+                           {x, edge_blur[0], "left, edge spread", "points pt 7 ps 0.6 lc rgb '#1f77b4'"},
+                           {x, edge_blur[1], "right, edge spread", "points pt 7 ps 0.6 lc rgb '#d62728'"}},
                           false, false, ""});
     add_plot(summary, fig, out, "size_blur.png");
     write_strips(config_, r, strip_, out / "strips.png", false);
@@ -502,6 +575,38 @@ Fig12Measures fig12_measures(const OikeSystemConfig& config, double ball_diamete
   const double a = std::max(focus_distance, 1.01 * f);
   return {f * ball_diameter / (z * config.camera.pixel_pitch),
           model::optics::ThinLens(f, config.camera.f_number, a).circle_of_confusion(z) / config.camera.pixel_pitch};
+}
+
+Fig12ImageMeasures fig12_image_measures(const OikeSystemConfig& config, const cv::Mat& frame, const cv::Mat& sharp,
+                                        const Eigen::Vector2d& centre, double size_px) {
+  Fig12ImageMeasures m;
+  if (frame.empty() || frame.type() != CV_8UC3 || sharp.size() != frame.size() || sharp.type() != CV_8UC3 || !centre.allFinite() ||
+      !(size_px > 0.0)) {
+    return m;
+  }
+  // Linear radiance: the edge is a mixture of ball and background in radiance, not in the
+  // gamma-encoded DN.
+  const auto grey = [&](const cv::Mat& bgr) {
+    cv::Mat linear, g;
+    bgr.convertTo(linear, CV_32FC3, 1.0 / 255.0);
+    cv::pow(linear, config.camera.sensor.gamma, linear);
+    cv::cvtColor(linear, g, cv::COLOR_BGR2GRAY);
+    return g;
+  };
+  estimation::EdgeSpreadParams p;
+  const double radius = 0.5 * size_px;
+  p.half_width_px = std::min(8.0, 0.6 * radius);  // w < R: the inside levels stay on the ball
+  p.min_contrast = 0.02;                          // of full scale
+  p.sharp_variance_px2 = 0.0;                     // the twin's spread is subtracted instead
+  try {
+    const estimation::EdgeSpread e = estimation::measure_edge_spread(grey(frame), centre, radius, p);
+    const estimation::EdgeSpread e0 = estimation::measure_edge_spread(grey(sharp), centre, radius, p);
+    m.size_px = 2.0 * e.rim_radius_px;
+    m.blur_px = estimation::blur_diameter_from_variances(e.lsf_variance_px2, e0.lsf_variance_px2, estimation::kRendererKernelVariancePx2);
+  } catch (const std::invalid_argument&) {
+    // No rim to measure in this frame (the ball off the image or without contrast): NaN.
+  }
+  return m;
 }
 
 std::unique_ptr<Experiment> make_oike2007_zoom_focus_experiment(const ConfigNode& root) {

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <memory>
 
 #include "estimation/kmeans/relative_reliability.hpp"
@@ -73,6 +74,21 @@ struct Fig12Measures {
 };
 [[nodiscard]] Fig12Measures fig12_measures(const OikeSystemConfig& config, double ball_diameter, double focal_length,
                                            double focus_distance, double distance);
+/// Fig. 12's measures in a rendered frame (docs/oike2007.md, "Zoom and focus measured in
+/// images"), by the edge-spread method (estimation::measure_edge_spread) about the ball's true
+/// image centre `centre`, starting from the rim radius size_px / 2 (the analytic size): the
+/// rim diameter from `frame`'s edge, and the blur-disc diameter from the edge's spread beyond
+/// that of `sharp`, the same frame rendered without lens blur (same pose, zoom, motion,
+/// shading and noise): d = 4 sqrt(var - var_sharp - 1/12), 1/12 px^2 the renderer's disc
+/// kernel's pixel area (estimation::kRendererKernelVariancePx2). Frames are CV_8UC3 BGR,
+/// linearised first (DN^gamma of the config's sensor) and turned grey. NaN where the rim cannot
+/// be measured (off the image, no contrast).
+struct Fig12ImageMeasures {
+  double size_px = std::numeric_limits<double>::quiet_NaN();
+  double blur_px = std::numeric_limits<double>::quiet_NaN();
+};
+[[nodiscard]] Fig12ImageMeasures fig12_image_measures(const OikeSystemConfig& config, const cv::Mat& frame, const cv::Mat& sharp,
+                                                      const Eigen::Vector2d& centre, double size_px);
 /// oike2007_focus_calibration: writes focus_table.yaml from calibrate_focus_table.
 std::unique_ptr<Experiment> make_oike2007_focus_calibration_experiment(const model::config::ConfigNode& root);
 
