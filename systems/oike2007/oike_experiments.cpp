@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -500,18 +501,23 @@ class ZoomFocusExperiment final : public Experiment {
       const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
       return nlohmann::json{{"first", num(v.front())}, {"last", num(v.back())}, {"min", num(lo)}, {"max", num(hi)}};
     };
-    // rms and largest |measured - analytic| over the frames where both exist, and how many.
+    // rms, median and largest |measured - analytic| and the mean of measured - analytic over the
+    // frames where both exist, and how many.
     const auto difference = [](const std::vector<double>& measured, const std::vector<double>& analytic) {
-      double sq = 0.0, worst = 0.0;
-      int n = 0;
+      std::vector<double> d;
       for (size_t k = 0; k < measured.size(); ++k) {
-        if (!std::isfinite(measured[k]) || !std::isfinite(analytic[k])) continue;
-        const double d = measured[k] - analytic[k];
-        sq += d * d;
-        worst = std::max(worst, std::abs(d));
-        ++n;
+        if (std::isfinite(measured[k]) && std::isfinite(analytic[k])) d.push_back(measured[k] - analytic[k]);
       }
-      return nlohmann::json{{"rms_px", n ? std::sqrt(sq / n) : 0.0}, {"max_abs_px", worst}, {"frames", n}};
+      double sq = 0.0, sum = 0.0, worst = 0.0;
+      std::vector<double> a;
+      for (double x : d) sq += x * x, sum += x, worst = std::max(worst, std::abs(x)), a.push_back(std::abs(x));
+      std::sort(a.begin(), a.end());
+      const double n = static_cast<double>(d.size());
+      return nlohmann::json{{"rms_px", d.empty() ? 0.0 : std::sqrt(sq / n)},
+                            {"mean_px", d.empty() ? 0.0 : sum / n},
+                            {"median_abs_px", a.empty() ? 0.0 : a[a.size() / 2]},
+                            {"max_abs_px", worst},
+                            {"frames", static_cast<int>(d.size())}};
     };
     for (size_t i = 0; i < 2; ++i) {
       double lo = size[i][0], hi = size[i][0];

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -89,6 +90,41 @@ nlohmann::json selection_json(const std::vector<std::vector<DofCell>>& cells, co
   return j;
 }
 
+// Figures over every measured cell (docs/zhao2011.md section 10 quotes them): the centroid's
+// scatter and bias, the measured blur against eq. (1)'s where that is at least 1.5 px and
+// where it is below 1 px, E_meas / E_i(z), the front end's blob growth, and the cells not
+// measured ([z, camera]).
+nlohmann::json overall_json(const std::vector<std::vector<DofCell>>& cells) {
+  std::vector<double> scatter, bias, blur_diff, small_blur, ratio, growth;
+  nlohmann::json unmeasured = nlohmann::json::array();
+  for (const auto& at : cells) {
+    for (const DofCell& c : at) {
+      if (!c.measured) {
+        unmeasured.push_back({c.depth, c.camera});
+        continue;
+      }
+      scatter.push_back(c.centroid_scatter_px);
+      bias.push_back(c.centroid_bias_px);
+      if (c.model_blur_px >= 1.5) blur_diff.push_back(c.blur_px - c.model_blur_px);
+      if (c.model_blur_px < 1.0) small_blur.push_back(c.blur_px);
+      ratio.push_back(c.error_m / c.model_error_m);
+      growth.push_back(c.blob_growth_px);
+    }
+  }
+  const auto range = [](std::vector<double> v) {
+    if (v.empty()) return nlohmann::json(nullptr);
+    std::sort(v.begin(), v.end());
+    return nlohmann::json{{"min", v.front()}, {"median", v[v.size() / 2]}, {"max", v.back()}, {"cells", v.size()}};
+  };
+  return {{"centroid_scatter_px", range(scatter)},
+          {"centroid_bias_px", range(bias)},
+          {"blur_minus_model_px_where_model_at_least_1_5px", range(blur_diff)},
+          {"blur_px_where_model_below_1px", range(small_blur)},
+          {"error_over_model", range(ratio)},
+          {"blob_growth_px", range(growth)},
+          {"unmeasured_depth_camera", unmeasured}};
+}
+
 class DofSweepExperiment final : public Experiment {
  public:
   explicit DofSweepExperiment(const model::config::ConfigNode& root) : config_(parse_dof_sweep_config(root)) {}
@@ -134,6 +170,7 @@ class DofSweepExperiment final : public Experiment {
       cam["measured_depths"] = measured;
       dof[fmt::format("camera_{}", i)] = cam;
     }
+    dof["overall"] = overall_json(cells);
     summary.figures["dof"] = dof;
     summary.figures["render_quality"] = c.render.quality == model::scene::RenderQuality::kFast ? "fast" : "reference";
     summary.notes.push_back(fmt::format(
