@@ -10,6 +10,9 @@
 #include <iterator>
 #include <numbers>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -98,23 +101,44 @@ TEST(DofSweepMetrics, TransitionsInterpolateTheCrossing) {
   EXPECT_FALSE(measured_well_focused_camera({cell(1, 0.2, 1.0, false)}).has_value());
 }
 
-// The shipped dof_sweep.yaml shortened to the depths 150 and 900 mm with four frames each.
-std::filesystem::path short_config() {
+// The shipped dof_sweep.yaml with `edits` applied (each from -> to), written as `name` next to a
+// copy of camera_head.yaml.
+std::filesystem::path edited_config(const std::vector<std::pair<std::string, std::string>>& edits, const std::string& name) {
   const auto dir = saccade::test_support::scratch_root() / "zhao2011_dof_sweep";
   std::filesystem::create_directories(dir);
   std::filesystem::copy_file(std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/camera_head.yaml", dir / "camera_head.yaml",
                              std::filesystem::copy_options::overwrite_existing);
   std::ifstream in(std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/dof_sweep.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"far_m: 1.30", "far_m: 0.90"},
-                                 {"step_m: 0.025", "step_m: 0.75"},
-                                 {"frames_per_depth: 16", "frames_per_depth: 4"}}) {
+  for (const auto& [from, to] : edits) {
     const auto at = text.find(from);
     if (at == std::string::npos) ADD_FAILURE() << "'" << from << "' is not in dof_sweep.yaml";
     else text.replace(at, from.size(), to);
   }
-  std::ofstream(dir / "dof_short.yaml") << text;
-  return dir / "dof_short.yaml";
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+// The shipped dof_sweep.yaml shortened to the depths 150 and 900 mm with four frames each.
+std::filesystem::path short_config() {
+  return edited_config({{"far_m: 1.30", "far_m: 0.90"}, {"step_m: 0.025", "step_m: 0.75"}, {"frames_per_depth: 16", "frames_per_depth: 4"}},
+                       "dof_short.yaml");
+}
+
+TEST(DofSweep, BadSweepKeysNameFileAndKey) {
+  for (const auto& [from, to, message] :
+       {std::tuple<std::string, std::string, std::string>{"step_m: 0.025", "step_m: 0", "sweep.step_m: must be > 0"},
+        {"far_m: 1.30", "far_m: 0.1", "sweep.far_m: must be >= near_m"},
+        {"frames_per_depth: 16", "frames_per_depth: 0", "sweep.frames_per_depth: must be in 1..1000"}}) {
+    const auto file = edited_config({{from, to}}, "dof_bad.yaml").string();
+    try {
+      auto doc = model::config::ConfigDocument::load_file(file);
+      (void)parse_dof_sweep_config(doc.root());
+      ADD_FAILURE() << "no error for " << to;
+    } catch (const model::config::ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), file + ": " + message);
+    }
+  }
 }
 
 TEST(DofSweep, ShortSweepMeasuresTheThinLensBlurAndTheProjection) {
