@@ -1,7 +1,7 @@
 // `saccade identify <what> ...`: identification from a user's own measurements.
 //
 //   saccade identify motor LOG.csv --out motor.yaml [--report DIR] [--initial params.yaml]
-//                          [--free inertia,resistance,...]
+//                          [--free inertia,resistance,...] [--covariance motor_covariance.yaml]
 //   saccade identify lens DATASET_DIR --out lens.yaml [--object-width L]
 //   saccade identify cameras --board 9x6 --square 0.025 --camera left=DIR --camera right=DIR
 //                            --out calib.yaml [--json report.json] [--export ros,opencv,kalibr DIR]
@@ -52,14 +52,19 @@ void add_identify_motor(CLI::App& identify, int& exit_code) {
   auto report = std::make_shared<std::string>();
   auto initial = std::make_shared<std::string>();
   auto free = std::make_shared<std::vector<std::string>>();
+  auto covariance = std::make_shared<std::string>();
   cmd->add_option("log", *log, "Log CSV: t, voltage or current_command, angle[, current][, velocity]")->required();
   cmd->add_option("--out", *out, "Parameters YAML to write (loads with DcMotorParams::load_file)")->required();
   cmd->add_option("--report", *report, "Folder for report.json, report.md, fit.png, residuals.png");
   cmd->add_option("--initial", *initial,
                   "DcMotorParams YAML: initial guess and the fixed fields (default: the plant defaults)");
   cmd->add_option("--free", *free, "Parameters to estimate (default: all six with a voltage input)")->delimiter(',');
-  cmd->callback([log, out, report, initial, free, &exit_code] {
+  cmd->add_option("--covariance", *covariance,
+                  "Covariance YAML of the estimates to write (the Monte Carlo format of saccade verify, "
+                  "verification/monte_carlo.hpp)");
+  cmd->callback([log, out, report, initial, free, covariance, &exit_code] {
     model::io::check_output_file(*out);
+    if (!covariance->empty()) model::io::check_output_file(*covariance);
     std::optional<model::io::StagedFolder> report_folder;
     if (!report->empty()) report_folder.emplace(std::filesystem::path(*report));
     motor::MotorIdentificationRequest request;
@@ -82,7 +87,9 @@ void add_identify_motor(CLI::App& identify, int& exit_code) {
     const auto result = motor::identify_motor(request);
     const std::optional<std::filesystem::path> report_dir =
         report_folder ? std::optional<std::filesystem::path>(report_folder->path()) : std::nullopt;
-    const std::string notes = motor::write_motor_identification(result, *out, report_dir);
+    const std::optional<std::filesystem::path> covariance_file =
+        covariance->empty() ? std::nullopt : std::optional<std::filesystem::path>(*covariance);
+    const std::string notes = motor::write_motor_identification(result, *out, report_dir, covariance_file);
     if (report_folder) report_folder->commit();
 
     fmt::print("{:<18} {:>14} {:>12} {:>10}  {}\n", "parameter", "estimate", "std", "rel. std", "identifiable");
@@ -96,7 +103,8 @@ void add_identify_motor(CLI::App& identify, int& exit_code) {
     }
     for (const auto& w : result.warnings) fmt::print(stderr, "warning: {}\n", w);
     if (!notes.empty()) fmt::print(stderr, "{}", notes);
-    fmt::print("wrote {}{}\n", *out, report_folder ? fmt::format(" and the report in {}", *report) : "");
+    fmt::print("wrote {}{}{}\n", *out, covariance->empty() ? "" : fmt::format(", {}", *covariance),
+               report_folder ? fmt::format(" and the report in {}", *report) : "");
     exit_code = 0;
   });
 }

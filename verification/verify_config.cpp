@@ -39,20 +39,34 @@ const std::vector<std::pair<std::string, double DcMotorParams::*>>& motor_fields
 
 }  // namespace
 
+/// The identification's name of the total inertia J = N^2 J_m + J_L (motor_parameters.hpp).
+constexpr const char* kTotalInertia = "inertia";
+
 std::vector<std::string> motor_parameter_names() {
   std::vector<std::string> out;
   for (const auto& [name, member] : motor_fields()) out.push_back(name);
+  out.emplace_back(kTotalInertia);
   return out;
 }
 
-DcMotorParams with_motor_parameters(DcMotorParams p, const ParameterSample& sample) {
+DcMotorParams with_motor_parameters(DcMotorParams p, const ParameterSample& sample, double external_inertia) {
   for (const auto& entry : sample) {  // not a structured binding: clang 14 cannot capture one
     const auto& name = entry.first;
     const auto& value = entry.second;
+    if (name == kTotalInertia) continue;
     const auto& f = motor_fields();
     const auto it = std::find_if(f.begin(), f.end(), [&](const auto& e) { return e.first == name; });
     if (it == f.end()) throw std::invalid_argument(fmt::format("'{}' is not a DcMotorParams field", name));
     p.*(it->second) = value;
+  }
+  if (const auto j = sample.find(kTotalInertia); j != sample.end()) {
+    if (sample.count("load_inertia"))
+      throw std::invalid_argument("a sample sets both 'inertia' (the total J) and 'load_inertia': give one");
+    const double fixed = p.gear_ratio * p.gear_ratio * p.rotor_inertia + external_inertia;
+    if (!(j->second > fixed))
+      throw std::invalid_argument(fmt::format("inertia J = {:g} kg m^2 is not above the rotor's and the plant's share "
+                                              "N^2 J_m + {:g} = {:g} kg m^2", j->second, external_inertia, fixed));
+    p.load_inertia = j->second - fixed;
   }
   p.validate();
   return p;

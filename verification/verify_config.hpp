@@ -62,11 +62,20 @@ class VerifySystem {
 
 // ---- helpers for VerifySystem implementations --------------------------------------------
 
-/// The DcMotorParams field names a Monte Carlo sample may set (model/plants/dc_motor.hpp).
+/// The names a Monte Carlo sample of a motor may set: the DcMotorParams fields
+/// (model/plants/dc_motor.hpp) and `inertia`, the total output-side inertia J that motor
+/// identification estimates (identification/motor/motor_parameters.hpp), so that its
+/// covariance file (`saccade identify motor --covariance`) is sampled as written.
 std::vector<std::string> motor_parameter_names();
-/// `p` with the fields named in `sample` replaced, validated.
-/// @throws std::invalid_argument for an unknown name or invalid values.
-model::plants::DcMotorParams with_motor_parameters(model::plants::DcMotorParams p, const ParameterSample& sample);
+/// `p` with the fields named in `sample` replaced, validated. `inertia` J (applied after the
+/// fields, so a sampled gear ratio or rotor inertia counts) sets
+///   load_inertia = J - N^2 J_m - external_inertia,
+/// external_inertia being the part of J that the plant around the motor adds itself (the
+/// camera head a PanTiltPlatform carries; 0 for a bare DcMotorAxis).
+/// @throws std::invalid_argument for an unknown name or invalid values (a J below
+///         N^2 J_m + external_inertia among them).
+model::plants::DcMotorParams with_motor_parameters(model::plants::DcMotorParams p, const ParameterSample& sample,
+                                                   double external_inertia = 0.0);
 /// Step metrics under their spec names (rise_time_s, overshoot_pct, ...) with `prefix`
 /// ("" for the nonlinear simulation, "linear_" for the linear model).
 void add_step_metrics(std::map<std::string, double>& metrics, const StepInfo& s, const std::string& prefix);

@@ -23,12 +23,17 @@ spec:
 # step_comparison_error_fraction (in verify.json, 0.042 nominal) is the linear model's fidelity, not a
 # spec of the loop: over the Monte Carlo the friction dead band tau_c R / (N K K_p) moves it across 5 %
 # (docs/zhao2011.md, section 9), so it is reported, not required.
-monte_carlo:                           # estimates of the RSF-5A-50 class pan motor (docs/motor-model.md)
+monte_carlo:                           # the identified pan axis (issue 14, item 5; docs/zhao2011.md, section 9)
   samples: 32
   seed: 3
   min_fraction_passing: 0.95
-  parameters:
-    resistance: {distribution: normal, mean: 4.0, sd: 0.2}            # +-5 % (1 sd)
-    torque_constant: {distribution: normal, mean: 0.02, sd: 0.001}
-    load_inertia: {distribution: uniform, min: 1.5e-4, max: 2.5e-4}   # tilt stage about the pan axis, +-25 %
-    viscous_friction: {distribution: uniform, min: 5.0e-4, max: 2.0e-3}
+  # Multivariate normal over J, b, tau_c, K, R, L from the Ceres covariance of the identification of
+  # the simulated RSF-5A pan axis carrying the head (configs/identification/motor_chirp.yaml):
+  #   saccade simulate configs/identification/motor_chirp.yaml --out out/motor_chirp
+  #   saccade identify motor out/motor_chirp/log.csv --out out/motor_chirp/motor.yaml \
+  #     --covariance configs/identification/zhao_pan_covariance.yaml
+  # Its standard deviations are the noise of that simulated log only (0.02-5.5 %); the mismatch
+  # between a model and a real motor is larger, and is what zhao2011_estimated_ranges.yaml samples
+  # (R, K +-5 %, inertia +-25 %, friction 0.5-2x). The sampled total inertia J includes the head,
+  # which the platform adds itself (ZhaoVerification subtracts it at the operating point's tilt).
+  covariance: ../identification/zhao_pan_covariance.yaml

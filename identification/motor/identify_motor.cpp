@@ -299,7 +299,18 @@ MotorIdentificationResult identify_motor(const MotorIdentificationRequest& reque
   const std::vector<std::pair<const double*, const double*>> blocks = {
       {theta.data(), theta.data()}, {theta.data(), &offset}, {&offset, &offset}};
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(m + 1), static_cast<Eigen::Index>(m + 1), kNaN);
-  result.covariance_available = covariance.Compute(blocks, &problem);
+  // Ceres' covariance needs the Jacobian at the solution; where the replay fails there (CVODES
+  // refusing the tolerances, say) ceres::Covariance::Compute does not report it but crashes, so
+  // the Jacobian is evaluated first (the replay cache makes the second evaluation free).
+  ceres::Problem::EvaluateOptions probe_options;
+  probe_options.parameter_blocks = {theta.data(), &offset};
+  ceres::CRSMatrix probe;
+  const bool jacobian_ok = problem.Evaluate(probe_options, nullptr, nullptr, nullptr, &probe);
+  if (!jacobian_ok) {
+    result.warnings.push_back("the replay failed at the solution when its sensitivities were asked for: no covariance "
+                              "(loosen rtol/atol)");
+  }
+  result.covariance_available = jacobian_ok && covariance.Compute(blocks, &problem);
   if (result.covariance_available) {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> full(m + 1, m + 1);
     result.covariance_available = covariance.GetCovarianceMatrix({theta.data(), &offset}, full.data());
@@ -331,9 +342,14 @@ MotorIdentificationResult identify_motor(const MotorIdentificationRequest& reque
     e.identifiable = result.covariance_available && e.relative_std <= opt.max_relative_std;
     result.estimates.push_back(e);
   }
+  result.covariance = result.correlation;
   if (result.covariance_available) {
     const Eigen::VectorXd s = cov_theta.diagonal().cwiseSqrt();
     result.correlation = cov_theta.cwiseQuotient(s * s.transpose());
+    Eigen::VectorXd p(static_cast<Eigen::Index>(m));
+    for (size_t j = 0; j < m; ++j) p[static_cast<Eigen::Index>(j)] = result.estimates[j].estimate;
+    result.covariance = p.asDiagonal() * cov_theta * p.asDiagonal();  // delta method, D Sigma_theta D
+    result.covariance = 0.5 * (result.covariance + result.covariance.transpose());
   }
 
   // Identifiability: the poorly determined directions and the parameters they move.
@@ -350,12 +366,9 @@ MotorIdentificationResult identify_motor(const MotorIdentificationRequest& reque
             signed_list(eig.eigenvectors().col(d), free), sd, opt.max_relative_std));
       }
     }
-  } else {
+  } else if (jacobian_ok) {
     // Rank deficient: find the null space from the Jacobian itself.
-    ceres::CRSMatrix crs;
-    ceres::Problem::EvaluateOptions eo;
-    eo.parameter_blocks = {theta.data(), &offset};
-    problem.Evaluate(eo, nullptr, nullptr, nullptr, &crs);
+    const ceres::CRSMatrix& crs = probe;
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r) {
       for (int q = crs.rows[static_cast<size_t>(r)]; q < crs.rows[static_cast<size_t>(r) + 1]; ++q) {

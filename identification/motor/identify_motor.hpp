@@ -16,7 +16,9 @@
 //              those weights when several channels are fitted; the robust pass then starts
 //              from that solution
 //   covariance ceres::Covariance (dense SVD) of (theta, theta_0) at the solution:
-//              std(p_j) = p_j std(theta_j) (delta method), correlations of theta
+//              std(p_j) = p_j std(theta_j) (delta method), correlations of theta, and the
+//              covariance of the estimates p themselves, Cov(p_a, p_b) = p_a p_b Cov(theta_a,
+//              theta_b) (the delta method's first order, D Sigma_theta D with D = diag(p))
 //   identifiability: a parameter is flagged when std(theta_j) > max_relative_std, when the
 //              covariance is rank deficient in its direction, and pairs with |correlation| >
 //              max_correlation are reported; warnings name the parameter and say why.
@@ -96,6 +98,7 @@ struct MotorIdentificationResult {
   std::vector<ParameterEstimate> estimates;
   bool covariance_available = false;
   Eigen::MatrixXd correlation;  ///< of log p, in `estimates` order (NaN if unavailable)
+  Eigen::MatrixXd covariance;   ///< of the estimates p in SI units, `estimates` order (NaN if unavailable)
   double angle_offset = 0.0;    ///< rad
   double angle_offset_std = 0.0;
   std::vector<ChannelFit> channels;

@@ -73,6 +73,40 @@ std::string motor_params_yaml(const MotorIdentificationResult& r) {
   return out;
 }
 
+std::string motor_covariance_yaml(const MotorIdentificationResult& r) {
+  if (!r.covariance_available) {
+    throw std::invalid_argument(fmt::format(
+        "motor log '{}': no covariance to write: the problem is rank deficient (the log does not determine every free "
+        "parameter; see the warnings), so the parameters have no finite covariance: fix the undetermined ones (--free) "
+        "or add excitation",
+        r.source));
+  }
+  const size_t n = r.estimates.size();
+  std::string names, mean, cov;
+  for (size_t a = 0; a < n; ++a) {
+    names += fmt::format("{}{}", a ? ", " : "", parameter_name(r.estimates[a].parameter));
+    mean += fmt::format("{}{}", a ? ", " : "", yaml_number(r.estimates[a].estimate));
+    cov += a ? ",\n             " : "";
+    for (size_t b = 0; b < n; ++b)
+      cov += fmt::format("{}{}", b ? ", " : "",
+                         yaml_number(r.covariance(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b))));
+  }
+  std::string units;
+  for (const auto& e : r.estimates) units += fmt::format(" {} [{}]", parameter_name(e.parameter), parameter_unit(e.parameter));
+  return fmt::format(
+      "# Covariance of the motor parameters identified by `saccade identify motor` from '{}'\n"
+      "# (docs/motor-identification.md, section 5): the Ceres covariance of log p at the solution, mapped\n"
+      "# to p by the delta method, Cov(p_a, p_b) = p_a p_b Cov(log p_a, log p_b). Read by\n"
+      "# verification::load_parameter_covariance (`monte_carlo: covariance:` of a verify config). It holds the\n"
+      "# noise of this log only, not the mismatch between the model and the motor. SI units:{}.\n"
+      "# inertia is the total output-side inertia J = N^2 J_m + J_L.\n"
+      "description: \"identified from {}\"\n"
+      "parameters: [{}]\n"
+      "mean: [{}]\n"
+      "covariance: [{}]\n",
+      r.source, units, r.source, names, mean, cov);
+}
+
 nlohmann::json motor_report_json(const MotorIdentificationResult& r) {
   nlohmann::json j;
   const double duration = r.t.back() - r.t.front();
@@ -172,8 +206,10 @@ std::string motor_report_markdown(const MotorIdentificationResult& r) {
 }
 
 std::string write_motor_identification(const MotorIdentificationResult& r, const std::filesystem::path& params_yaml,
-                                       const std::optional<std::filesystem::path>& report_dir) {
+                                       const std::optional<std::filesystem::path>& report_dir,
+                                       const std::optional<std::filesystem::path>& covariance_yaml) {
   const std::string params_text = motor_params_yaml(r);
+  const std::string covariance_text = covariance_yaml ? motor_covariance_yaml(r) : std::string();
   // Never write a file the loader rejects: read the text back as DcMotorParams::load_file would.
   try {
     const auto doc = model::config::ConfigDocument::load_string(params_text, params_yaml.string());
@@ -183,6 +219,7 @@ std::string write_motor_identification(const MotorIdentificationResult& r, const
     throw std::runtime_error(fmt::format("not writing {}: the identified parameters would not load: {}", params_yaml.string(), e.what()));
   }
   std::vector<std::pair<std::filesystem::path, std::string>> files = {{params_yaml, params_text}};
+  if (covariance_yaml) files.emplace_back(*covariance_yaml, covariance_text);
   if (report_dir) {
     std::error_code ec;
     std::filesystem::create_directories(*report_dir, ec);

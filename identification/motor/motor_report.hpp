@@ -17,6 +17,17 @@ namespace saccade::identification::motor {
 /// with a comment per estimated key giving its standard deviation.
 [[nodiscard]] std::string motor_params_yaml(const MotorIdentificationResult& result);
 
+/// The covariance of the estimates (delta method, identify_motor.hpp) in the format that
+/// verification::load_parameter_covariance reads (verification/monte_carlo.hpp):
+///   parameters: [inertia, viscous_friction, ...]   identification names (parameter_name);
+///                                                  inertia is the total J = N^2 J_m + J_L
+///   mean: [...]                                    the estimates, SI, 17 significant digits
+///   covariance: [...]                              row-major n x n, SI
+///   description: "..."                             the log it came from
+/// @throws std::invalid_argument naming the log when the covariance is not available
+///         (rank-deficient problem: the log does not determine every free parameter).
+[[nodiscard]] std::string motor_covariance_yaml(const MotorIdentificationResult& result);
+
 /// The report. Keys (SI units):
 ///   log {source, samples, duration_s, sample_rate_hz, input, channels[]}
 ///   parameters[] {name, unit, estimate, initial, std, relative_std, identifiable}
@@ -33,12 +44,15 @@ namespace saccade::identification::motor {
 /// The same figures as a readable markdown page.
 [[nodiscard]] std::string motor_report_markdown(const MotorIdentificationResult& result);
 
-/// Writes `params_yaml` and, when `report_dir` is given, report.json and report.md in it
-/// (created if missing) so that all or none are replaced, then the two plots (fit.png,
-/// residuals.png; a missing gnuplot is reported in the return value, never an error).
+/// Writes `params_yaml`, when given `covariance_yaml` (motor_covariance_yaml) and, when
+/// `report_dir` is given, report.json and report.md in it (created if missing) so that all or
+/// none are replaced, then the two plots (fit.png, residuals.png; a missing gnuplot is
+/// reported in the return value, never an error).
 /// @returns notes about plots that could not be written (empty if none).
-/// @throws std::runtime_error naming the file that could not be written.
+/// @throws std::runtime_error naming the file that could not be written; std::invalid_argument
+///         (nothing written) when a covariance file is asked for and not available.
 std::string write_motor_identification(const MotorIdentificationResult& result, const std::filesystem::path& params_yaml,
-                                       const std::optional<std::filesystem::path>& report_dir);
+                                       const std::optional<std::filesystem::path>& report_dir,
+                                       const std::optional<std::filesystem::path>& covariance_yaml = std::nullopt);
 
 }  // namespace saccade::identification::motor

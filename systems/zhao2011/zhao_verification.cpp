@@ -60,7 +60,12 @@ class ZhaoVerification final : public v::VerifySystem {
 
   [[nodiscard]] v::VerifyOutcome evaluate(const v::ParameterSample& parameters) const override {
     Zhao2011Config c = system_;
-    c.platform.pan = v::with_motor_parameters(c.platform.pan, parameters);
+    // A sampled total inertia J (an identification of the pan axis carrying the head, e.g.
+    // configs/identification/motor_chirp.yaml) includes the head, which the platform adds
+    // itself: at the operating point's tilt, J_p(phi) - (N^2 J_m + J_L,p).
+    const double tilt0 = model::optics::aim_at(c.head->head.mount().base_offset, target_)[1];
+    const double head_inertia = model::plants::pan_inertia(c.platform, tilt0) - c.platform.pan.total_inertia();
+    c.platform.pan = v::with_motor_parameters(c.platform.pan, parameters, head_inertia);
     const double T = c.frame_period;
     // Linearised with tau_c = 0 on both motors: at omega = 0 the slope of tau_c tanh(omega/omega_s)
     // is stiction (20 N m s/rad), not the dynamics of a small step; the simulation keeps it.

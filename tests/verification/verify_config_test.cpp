@@ -6,8 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+
+#include "model/plants/dc_motor.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace saccade::verification {
@@ -67,6 +70,29 @@ TEST(VerifyConfig, CovarianceFileIsFoundNextToTheConfig) {
     const double k = r.parameters.at("gain");
     EXPECT_NEAR(r.metrics.at("gain_margin"), 6.0 / k, 1e-8 * 6.0 / k);  // K/(s(s+1)(s+2))
   }
+}
+
+}  // namespace
+}  // namespace saccade::verification
+
+namespace saccade::verification {
+namespace {
+
+// `inertia` is the identification's total J = N^2 J_m + J_L: the RSF-5A axis file's
+// 9.16e-4 kg m^2 (N = 50, J_m = 1e-7: N^2 J_m = 2.5e-4) is J_L = 6.66e-4 on a bare axis and,
+// with the 4.66e-4 kg m^2 head a platform adds itself, J_L = 2.0e-4 (configs/plants/rsf5a_axis.yaml).
+TEST(VerifyConfig, SampledTotalInertiaSetsTheLoadInertiaNetOfRotorAndPlant) {
+  const model::plants::DcMotorParams nominal;
+  EXPECT_NEAR(with_motor_parameters(nominal, {{"inertia", 9.16e-4}}).load_inertia, 6.66e-4, 1e-12);
+  EXPECT_NEAR(with_motor_parameters(nominal, {{"inertia", 9.16e-4}}, 4.66e-4).load_inertia, 2.0e-4, 1e-12);
+  // A sampled gear ratio counts: N = 40 leaves N^2 J_m = 1.6e-4.
+  EXPECT_NEAR(with_motor_parameters(nominal, {{"inertia", 9.16e-4}, {"gear_ratio", 40.0}}).load_inertia, 7.56e-4, 1e-12);
+  EXPECT_THAT([&] { (void)with_motor_parameters(nominal, {{"inertia", 6.0e-4}}, 4.66e-4); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("not above")));
+  EXPECT_THAT([&] { (void)with_motor_parameters(nominal, {{"inertia", 9.16e-4}, {"load_inertia", 1e-4}}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("give one")));
+  const auto names = motor_parameter_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "inertia"), names.end());
 }
 
 }  // namespace
