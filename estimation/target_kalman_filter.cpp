@@ -1,4 +1,5 @@
-// Constant-velocity Kalman filter on the target position; equations in target_kalman_filter.hpp.
+// Constant-velocity and constant-acceleration Kalman filters on the target position; equations in
+// target_kalman_filter.hpp.
 #include "estimation/target_kalman_filter.hpp"
 
 #include <fmt/format.h>
@@ -35,6 +36,49 @@ AxisFilter correct(const AxisFilter& f, const AxisNoise& noise, double z, Eigen:
   return n;
 }
 
+AxisFilterCA predict(const AxisFilterCA& f, double sigma_j, double T) {
+  Eigen::Matrix3d F;
+  F << 1.0, T, 0.5 * T * T, 0.0, 1.0, T, 0.0, 0.0, 1.0;
+  const Eigen::Vector3d G(0.5 * T * T, T, 1.0);
+  const double q = sigma_j * T * sigma_j * T;
+  AxisFilterCA n;
+  n.s = F * f.s;
+  n.P = F * f.P * F.transpose() + q * G * G.transpose();
+  return n;
+}
+
+AxisFilterCA correct(const AxisFilterCA& f, double sigma_r, double z, Eigen::Vector3d* gain) {
+  const double s = f.P(0, 0) + sigma_r * sigma_r;
+  const Eigen::Vector3d K = f.P.col(0) / s;
+  AxisFilterCA n;
+  n.s = f.s + K * (z - f.s[0]);
+  n.P = f.P - K * f.P.row(0);  // (I - K H) P^-
+  n.P = 0.5 * (n.P + n.P.transpose());
+  if (gain) *gain = K;
+  return n;
+}
+
+namespace {
+
+constexpr int kAxisState = 9;           // [p, v, a, P00, P01, P02, P11, P12, P22]
+constexpr int kInitialised = 3 * kAxisState;
+constexpr int kSinceMeasurement = kInitialised + 1;
+
+AxisFilterCA unpack(const Eigen::VectorXd& xd, int i) {
+  const auto x = xd.segment<kAxisState>(kAxisState * i);
+  AxisFilterCA f;
+  f.s << x[0], x[1], x[2];
+  f.P << x[3], x[4], x[5], x[4], x[6], x[7], x[5], x[7], x[8];
+  return f;
+}
+
+void pack(const AxisFilterCA& f, int i, Eigen::Ref<Eigen::VectorXd> next) {
+  next.segment<kAxisState>(kAxisState * i) << f.s[0], f.s[1], f.s[2], f.P(0, 0), f.P(0, 1), f.P(0, 2), f.P(1, 1),
+      f.P(1, 2), f.P(2, 2);
+}
+
+}  // namespace
+
 void TargetFilterParams::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("TargetFilterParams." + what); };
   if (!(std::isfinite(period) && period > 0.0)) fail(fmt::format("period must be finite and > 0 (got {})", period));
@@ -49,6 +93,13 @@ void TargetFilterParams::validate() const {
   }
   if (!(std::isfinite(initial_velocity_sigma) && initial_velocity_sigma > 0.0)) {
     fail(fmt::format("initial_velocity_sigma must be finite and > 0 (got {})", initial_velocity_sigma));
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double j = sigma_j[static_cast<size_t>(i)];
+    if (!(std::isfinite(j) && j > 0.0)) fail(fmt::format("sigma_j[{}] must be finite and > 0 (got {})", i, j));
+  }
+  if (!(std::isfinite(initial_acceleration_sigma) && initial_acceleration_sigma > 0.0)) {
+    fail(fmt::format("initial_acceleration_sigma must be finite and > 0 (got {})", initial_acceleration_sigma));
   }
   if (!(std::isfinite(lead) && lead >= 0.0)) fail(fmt::format("lead must be finite and >= 0 (got {})", lead));
   if (!(std::isfinite(gate_sigma) && gate_sigma >= 0.0)) fail(fmt::format("gate_sigma must be finite and >= 0 (got {})", gate_sigma));
@@ -69,45 +120,63 @@ TargetFilterBlock::TargetFilterBlock(TargetFilterParams params) : params_(params
 void TargetFilterBlock::step(const Eigen::VectorXd& xd, const model::InputPorts& u, Eigen::Ref<Eigen::VectorXd> next) const {
   next = xd;
   const bool measured = u[kValidIn][0] > 0.5 && u[kPosition].allFinite();
-  const bool initialised = xd[15] > 0.5;
+  const bool initialised = xd[kInitialised] > 0.5;
   if (params_.mode == TargetFilterMode::kHold) {
     if (measured) {
       for (int i = 0; i < 3; ++i) {
-        next[5 * i] = u[kPosition][i];
-        next[5 * i + 1] = 0.0;
+        next.segment<kAxisState>(kAxisState * i).setZero();
+        next[kAxisState * i] = u[kPosition][i];
       }
-      next[15] = 1.0;
+      next[kInitialised] = 1.0;
     }
     return;
   }
+  const bool ca = params_.motion_model == MotionModel::kConstantAcceleration;
   if (!initialised) {
     if (!measured) return;
     for (int i = 0; i < 3; ++i) {
       const double sr = params_.noise[static_cast<size_t>(i)].sigma_r;
-      next.segment<5>(5 * i) << u[kPosition][i], 0.0, sr * sr, 0.0,
-          params_.initial_velocity_sigma * params_.initial_velocity_sigma;
+      AxisFilterCA f;
+      f.s << u[kPosition][i], 0.0, 0.0;
+      f.P.diagonal() << sr * sr, params_.initial_velocity_sigma * params_.initial_velocity_sigma,
+          ca ? params_.initial_acceleration_sigma * params_.initial_acceleration_sigma : 0.0;
+      pack(f, i, next);
     }
-    next[15] = 1.0;
-    next[16] = 0.0;
+    next[kInitialised] = 1.0;
+    next[kSinceMeasurement] = 0.0;
     return;
   }
-  std::array<AxisFilter, 3> f;
+  std::array<AxisFilterCA, 3> f;
   double d2 = 0.0;  // normalised innovation squared
   for (int i = 0; i < 3; ++i) {
-    const auto& noise = params_.noise[static_cast<size_t>(i)];
-    f[static_cast<size_t>(i)] = predict(AxisFilter{xd[5 * i], xd[5 * i + 1], xd[5 * i + 2], xd[5 * i + 3], xd[5 * i + 4]},
-                                        noise, params_.period);
-    const double r = u[kPosition][i] - f[static_cast<size_t>(i)].p;
-    d2 += r * r / (f[static_cast<size_t>(i)].P00 + noise.sigma_r * noise.sigma_r);
+    const auto k = static_cast<size_t>(i);
+    const auto& noise = params_.noise[k];
+    const AxisFilterCA x = unpack(xd, i);
+    if (ca) {
+      f[k] = predict(x, params_.sigma_j[k], params_.period);
+    } else {
+      const AxisFilter cv = predict(AxisFilter{x.s[0], x.s[1], x.P(0, 0), x.P(0, 1), x.P(1, 1)}, noise, params_.period);
+      f[k].s << cv.p, cv.v, 0.0;
+      f[k].P.topLeftCorner<2, 2>() << cv.P00, cv.P01, cv.P01, cv.P11;
+    }
+    const double r = u[kPosition][i] - f[k].s[0];
+    d2 += r * r / (f[k].P(0, 0) + noise.sigma_r * noise.sigma_r);
   }
   const bool accepted = measured && (params_.gate_sigma <= 0.0 || d2 <= params_.gate_sigma * params_.gate_sigma);
   for (int i = 0; i < 3; ++i) {
-    AxisFilter g = f[static_cast<size_t>(i)];
-    if (accepted) g = correct(g, params_.noise[static_cast<size_t>(i)], u[kPosition][i]);
-    next.segment<5>(5 * i) << g.p, g.v, g.P00, g.P01, g.P11;
+    const auto k = static_cast<size_t>(i);
+    AxisFilterCA g = f[k];
+    if (accepted && ca) {
+      g = correct(g, params_.noise[k].sigma_r, u[kPosition][i]);
+    } else if (accepted) {
+      const AxisFilter cv = correct(AxisFilter{g.s[0], g.s[1], g.P(0, 0), g.P(0, 1), g.P(1, 1)}, params_.noise[k], u[kPosition][i]);
+      g.s << cv.p, cv.v, 0.0;
+      g.P.topLeftCorner<2, 2>() << cv.P00, cv.P01, cv.P01, cv.P11;
+    }
+    pack(g, i, next);
   }
-  next[16] = accepted ? 0.0 : xd[16] + 1.0;
-  if (next[16] > params_.max_coast) next[15] = 0.0;  // lost: wait for a new measurement
+  next[kSinceMeasurement] = accepted ? 0.0 : xd[kSinceMeasurement] + 1.0;
+  if (next[kSinceMeasurement] > params_.max_coast) next[kInitialised] = 0.0;  // lost: wait for a new measurement
 }
 
 void TargetFilterBlock::update(double /*t*/, const model::BlockState& x, const model::InputPorts& u,
@@ -119,13 +188,15 @@ void TargetFilterBlock::output(double /*t*/, const model::BlockState& x, const m
                                model::OutputPorts& y) const {
   Eigen::Matrix<double, kStateSize, 1> next;
   step(x.xd, u, next);
-  const bool valid = next[15] > 0.5;
+  const bool valid = next[kInitialised] > 0.5;
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double L = params_.lead;
   for (int i = 0; i < 3; ++i) {
-    const double p = next[5 * i], v = next[5 * i + 1];
+    // a = 0 in the constant-velocity model and in hold mode.
+    const double p = next[kAxisState * i], v = next[kAxisState * i + 1], a = next[kAxisState * i + 2];
     y[kEstimate][i] = valid ? p : nan;
-    y[kVelocity][i] = valid ? v : nan;
-    y[kPrediction][i] = valid ? p + params_.lead * v : nan;
+    y[kVelocity][i] = valid ? v + L * a : nan;
+    y[kPrediction][i] = valid ? p + L * v + 0.5 * L * L * a : nan;
   }
   y[kValidOut][0] = valid ? 1.0 : 0.0;
 }

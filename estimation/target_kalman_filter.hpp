@@ -19,6 +19,20 @@
 // p = z, v = 0, P = diag(sigma_r^2, sigma_v0^2). Without a measurement the filter only
 // predicts (coasts); after `max_coast` samples without one it is reset and waits for the next.
 //
+// Motion model `kConstantAcceleration` (not in the paper; docs/zhao2011.md, section 9): state
+// s = [p, v, a] per axis, the discrete Wiener-process-acceleration model (Bar-Shalom, Li and
+// Kirubarajan 2001, sec. 6.3.3) with the acceleration increment per sample ~ N(0, (sigma_j T)^2),
+// sigma_j [m/s^3] the jerk:
+//
+//   F = [1 T T^2/2; 0 1 T; 0 0 1],   G = [T^2/2; T; 1],   Q = (sigma_j T)^2 G G^T,  H = [1 0 0]
+//   output   p_pred = p + lead v + lead^2 a / 2,   velocity v + lead a (both at the predicted instant)
+//
+// A constant-velocity filter lags a constant acceleration a by a bias that grows as a / (its
+// bandwidth)^2 (the alpha-beta filter's steady-state error (1 - alpha) a T^2 / beta); the
+// constant-acceleration filter follows it without bias, which matters where the target turns
+// round (the 79 m/s^2 at the near end of Fig. 10's motion). Initialised with
+// P = diag(sigma_r^2, sigma_v0^2, sigma_a0^2), a = 0.
+//
 // Innovation gate (gate_sigma > 0): a measurement whose normalised innovation
 // sum_axes (z - p^-)^2 / (P^-_00 + sigma_r^2) exceeds gate_sigma^2 is rejected (the filter coasts
 // on it): a triangulation corrupted by a wrong stereo pair must not drag the prediction.
@@ -53,6 +67,23 @@ struct AxisNoise {
 [[nodiscard]] AxisFilter correct(const AxisFilter& f, const AxisNoise& noise, double z,
                                  Eigen::Vector2d* gain = nullptr);
 
+/// One axis of the constant-acceleration filter: s = [p, v, a] [m, m/s, m/s^2], covariance P.
+struct AxisFilterCA {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+};
+
+/// Predict step of the constant-acceleration model over T [s] with jerk std sigma_j [m/s^3].
+[[nodiscard]] AxisFilterCA predict(const AxisFilterCA& f, double sigma_j, double period);
+/// Update step with measurement z [m] of noise std sigma_r [m]; `gain` receives K (3) if not null.
+[[nodiscard]] AxisFilterCA correct(const AxisFilterCA& f, double sigma_r, double z, Eigen::Vector3d* gain = nullptr);
+
+/// The motion model of the Kalman filter.
+enum class MotionModel {
+  kConstantVelocity,      ///< [p, v], white-noise acceleration sigma_a (the default)
+  kConstantAcceleration,  ///< [p, v, a], white-noise jerk sigma_j (not in the paper; file comment)
+};
+
 /// What the target filter block does.
 enum class TargetFilterMode {
   kHold,    ///< output the last valid measurement (predictor off)
@@ -65,6 +96,9 @@ struct TargetFilterParams {
   double period = 0.002;          ///< T [s]
   double offset = 0.0;            ///< first instant [s]
   std::array<AxisNoise, 3> noise{};  ///< per world axis x, y, z
+  MotionModel motion_model = MotionModel::kConstantVelocity;
+  std::array<double, 3> sigma_j{1000.0, 1000.0, 1000.0};  ///< jerk std per axis [m/s^3] (kConstantAcceleration)
+  double initial_acceleration_sigma = 50.0;  ///< sigma_a0 [m/s^2] (kConstantAcceleration)
   double initial_velocity_sigma = 2.0;  ///< sigma_v0 [m/s]
   double lead = 0.0025;           ///< prediction horizon after the measurement time [s]
   int max_coast = 25;             ///< samples without a measurement before the filter resets
@@ -80,12 +114,13 @@ struct TargetFilterParams {
 /// |------------|-----|------|------|-|
 /// | position   | in  | 3    | m    | triangulated position in W (at the frame's time)
 /// | valid      | in  | 1    | 1    | 1 when `position` is a new measurement
-/// | prediction | out | 3    | m    | p + lead v (kHold: the held measurement)
-/// | velocity   | out | 3    | m/s  | v (kHold: 0)
+/// | prediction | out | 3    | m    | p + lead v (+ lead^2 a / 2) (kHold: the held measurement)
+/// | velocity   | out | 3    | m/s  | v (+ lead a) (kHold: 0)
 /// | estimate   | out | 3    | m    | p at the measurement time (kHold: the held measurement)
 /// | valid      | out | 1    | 1    | 1 while the filter holds an estimate
 ///
-/// Discrete state: 5 per axis [p, v, P00, P01, P11], then [initialised, samples_since_measurement].
+/// Discrete state: 9 per axis [p, v, a, P00, P01, P02, P11, P12, P22] (the constant-velocity
+/// model keeps a and the third row and column at 0), then [initialised, samples_since_measurement].
 /// Direct feedthrough (the output at t_k includes the measurement of t_k).
 class TargetFilterBlock final : public model::Block {
  public:
@@ -95,7 +130,7 @@ class TargetFilterBlock final : public model::Block {
   static constexpr int kVelocity = 1;
   static constexpr int kEstimate = 2;
   static constexpr int kValidOut = 3;
-  static constexpr int kStateSize = 17;
+  static constexpr int kStateSize = 29;
 
   /// @throws std::invalid_argument naming the bad field
   explicit TargetFilterBlock(TargetFilterParams params);

@@ -50,6 +50,9 @@ predictor:
   sigma_a_mps2: 100.0            # 2 Hz over 0.5 m: peak acceleration 79 m/s^2
   sigma_r_m: [0.0005, 0.0005, 0.005]
   lead_s: 0.0025                 # one frame of latency + half the exposure
+  motion_model: constant_acceleration  # not in the paper: the constant-velocity model lags the 79 m/s^2 turn at the
+                                 # near end by 3 mm, which adds to the aim jump at the z_12 switch (docs/zhao2011.md, section 9)
+  sigma_j_mps3: 1000.0           # jerk: peak of the motion, 79 m/s^2 x 2 pi 2 Hz = 993 m/s^3
   max_coast: 25
   gate_sigma: 8.0                # reject triangulations of a wrong pair (docs/zhao2011.md)
 compare_predictor: true          # also run without the predictor; summary has both

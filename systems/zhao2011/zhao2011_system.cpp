@@ -184,6 +184,15 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   c.filter.max_coast = predictor.get_or<int>("max_coast", c.filter.max_coast);
   c.filter.gate_sigma = predictor.get_or<double>("gate_sigma", c.filter.gate_sigma);
   c.filter.initial_velocity_sigma = predictor.get_or<double>("initial_velocity_sigma_mps", c.filter.initial_velocity_sigma);
+  const auto model = predictor.get_or<std::string>("motion_model", "constant_velocity");
+  if (model == "constant_acceleration") {
+    c.filter.motion_model = estimation::MotionModel::kConstantAcceleration;
+    c.filter.sigma_j = three(predictor, "sigma_j_mps3", c.filter.sigma_j[0]);
+    c.filter.initial_acceleration_sigma =
+        predictor.get_or<double>("initial_acceleration_sigma_mps2", c.filter.initial_acceleration_sigma);
+  } else if (model != "constant_velocity") {
+    predictor.fail("motion_model", fmt::format("must be constant_velocity or constant_acceleration (got '{}')", model));
+  }
   predictor.build([&] { c.filter.validate(); });
   c.compare_predictor = root.get_or<bool>("compare_predictor", true);
 

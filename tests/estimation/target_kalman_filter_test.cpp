@@ -208,3 +208,76 @@ TEST(TargetKalmanFilter, RejectsBadParameters) {
 
 }  // namespace
 }  // namespace saccade::estimation
+
+namespace saccade::estimation {
+namespace {
+
+// Constant-acceleration model by hand: s = [1, 2, 3], T = 0.5, F s = [1 + 1 + 0.375, 2 + 1.5, 3];
+// from P = 0 the predicted covariance is Q = (sigma_j T)^2 G G^T with G = [0.125, 0.5, 1] and
+// sigma_j T = 1; with sigma_r = 0.125 the innovation variance is Q00 + 0.015625 = 0.03125, so
+// K = Q.col(0) / 0.03125 = [0.5, 2, 4].
+TEST(TargetKalmanFilterConstantAcceleration, OnePredictAndCorrectByHand) {
+  AxisFilterCA f;
+  f.s << 1.0, 2.0, 3.0;
+  const AxisFilterCA p = predict(f, 2.0, 0.5);
+  EXPECT_DOUBLE_EQ(p.s[0], 2.375);
+  EXPECT_DOUBLE_EQ(p.s[1], 3.5);
+  EXPECT_DOUBLE_EQ(p.s[2], 3.0);
+  EXPECT_DOUBLE_EQ(p.P(0, 0), 0.015625);
+  EXPECT_DOUBLE_EQ(p.P(0, 1), 0.0625);
+  EXPECT_DOUBLE_EQ(p.P(0, 2), 0.125);
+  EXPECT_DOUBLE_EQ(p.P(2, 2), 1.0);
+  Eigen::Vector3d K;
+  const AxisFilterCA c = correct(p, 0.125, 2.375 + 0.1, &K);
+  EXPECT_DOUBLE_EQ(K[0], 0.5);
+  EXPECT_DOUBLE_EQ(K[1], 2.0);
+  EXPECT_DOUBLE_EQ(K[2], 4.0);
+  EXPECT_DOUBLE_EQ(c.s[0], 2.375 + 0.05);
+  EXPECT_DOUBLE_EQ(c.s[2], 3.0 + 0.4);
+  // (I - K H) P^-: the position variance halves.
+  EXPECT_DOUBLE_EQ(c.P(0, 0), 0.0078125);
+}
+
+// A target under constant acceleration a (the near end of Fig. 10's motion, 79 m/s^2): the
+// constant-velocity filter lags it by the alpha-beta filter's steady-state bias
+// (1 - alpha) a T^2 / beta (alpha, beta from Kalata's closed form), the constant-acceleration
+// filter follows it without bias and predicts p(t + L) = p + L v + L^2 a / 2 exactly.
+TEST(TargetKalmanFilterConstantAcceleration, ConstantAccelerationIsFollowedWithoutTheVelocityModelsBias) {
+  const double T = 0.002, a = 79.0, L = 0.0025, sigma_a = 100.0, sigma_r = 0.005;
+  auto run = [&](MotionModel model, Eigen::Vector3d* prediction, double* t_end) {
+    TargetFilterParams p;
+    p.noise.fill(AxisNoise{sigma_a, sigma_r});
+    p.motion_model = model;
+    p.lead = L;
+    const TargetFilterBlock b(p);
+    model::BlockState x = b.initial_state();
+    Harness h;
+    Eigen::Vector3d est = Eigen::Vector3d::Zero();
+    const int n = 6000;
+    for (int k = 0; k <= n; ++k) {
+      const double t = k * T;
+      h.step(b, x, Eigen::Vector3d(0.0, 0.0, 0.5 * a * t * t), true);
+      est = h.estimate();
+      *prediction = h.prediction();
+      *t_end = t;
+    }
+    return est;
+  };
+  Eigen::Vector3d pred_cv, pred_ca;
+  double t = 0.0;
+  const Eigen::Vector3d cv = run(MotionModel::kConstantVelocity, &pred_cv, &t);
+  const Eigen::Vector3d ca = run(MotionModel::kConstantAcceleration, &pred_ca, &t);
+  const double truth = 0.5 * a * t * t;
+  const double lambda = sigma_a * T * T / sigma_r;
+  const double root = std::sqrt(lambda * lambda + 8.0 * lambda);
+  const double alpha = -(lambda * lambda + 8.0 * lambda - (lambda + 4.0) * root) / 8.0;
+  const double beta = (lambda * lambda + 4.0 * lambda - lambda * root) / 4.0;
+  const double bias = (1.0 - alpha) * a * T * T / beta;
+  EXPECT_NEAR(truth - cv.z(), bias, 1e-3 * bias);
+  EXPECT_GT(bias, 1e-3);  // a millimetre and more: the lag the constant-acceleration model removes
+  EXPECT_NEAR(ca.z(), truth, 1e-9 * truth);
+  EXPECT_NEAR(pred_ca.z(), 0.5 * a * (t + L) * (t + L), 1e-9 * truth);
+}
+
+}  // namespace
+}  // namespace saccade::estimation

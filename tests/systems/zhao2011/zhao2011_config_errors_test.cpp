@@ -78,3 +78,17 @@ TEST(Zhao2011ConfigErrors, RenamedKeysNameTheirNewKey) {
 
 }  // namespace
 }  // namespace saccade::systems::zhao2011
+
+namespace saccade::systems::zhao2011 {
+namespace {
+
+TEST(Zhao2011ConfigErrors, MotionModelAndItsJerkNameFileAndKey) {
+  std::string file;
+  std::string e = error_for("gate_sigma: 8.0", "gate_sigma: 8.0\n  motion_model: singer", file);
+  EXPECT_EQ(e, file + ": predictor.motion_model: must be constant_velocity or constant_acceleration (got 'singer')");
+  e = error_for("gate_sigma: 8.0", "gate_sigma: 8.0\n  motion_model: constant_acceleration\n  sigma_j_mps3: -5", file);
+  EXPECT_EQ(e, file + ": predictor: TargetFilterParams.sigma_j[0] must be finite and > 0 (got -5)");
+}
+
+}  // namespace
+}  // namespace saccade::systems::zhao2011

@@ -31,3 +31,25 @@ TEST(ZhaoVerification, ShippedConfigMeetsItsMarginsAndTheStepComparison) {
 
 }  // namespace
 }  // namespace saccade::systems::zhao2011
+
+namespace saccade::systems::zhao2011 {
+namespace {
+
+// The back-and-forth configuration (its constant-acceleration target filter) at the middle of
+// the motion: the same margins. Its step comparison is the friction dead band, 0.4 mrad against
+// the 5 mrad step (docs/zhao2011.md, section 9), reported, not required.
+TEST(ZhaoVerification, BackAndForthConfigWithTheConstantAccelerationFilterMeetsItsMargins) {
+  const auto c =
+      load_system_verify_config(std::string(SACCADE_SOURCE_DIR) + "/configs/verification/zhao2011_back_and_forth.yaml");
+  const verification::Verification v = verification::verify(c);
+  ASSERT_TRUE(v.outcome.analysis.stable);
+  EXPECT_GE(v.outcome.metrics.at("gain_margin_db"), 6.0);
+  EXPECT_GE(v.outcome.metrics.at("phase_margin_deg"), 45.0);
+  ASSERT_TRUE(v.outcome.step_comparison.has_value());
+  EXPECT_NEAR(v.outcome.step_comparison->amplitude, std::atan(0.003 / 0.6), 1e-9);
+  EXPECT_LE(v.outcome.step_comparison->max_abs_error, 0.5e-3);  // within the 0.4 mrad dead band and a little
+  EXPECT_TRUE(v.passed);
+}
+
+}  // namespace
+}  // namespace saccade::systems::zhao2011
