@@ -47,7 +47,6 @@ controller:
   weights: selected              # eq. (16)'s ramps collapsed onto eq. (7)'s switching points (not in the paper); eq16: the paper's
 predictor:
   enabled: true                  # Kalman filter + latency-compensating prediction
-  sigma_a_mps2: 100.0            # 2 Hz over 0.5 m: peak acceleration 79 m/s^2
   sigma_r_m: [0.0005, 0.0005, 0.005]
   lead_s: 0.0025                 # one frame of latency + half the exposure
   motion_model: constant_acceleration  # not in the paper: the constant-velocity model lags the 79 m/s^2 turn at the

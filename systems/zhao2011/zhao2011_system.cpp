@@ -186,6 +186,10 @@ Zhao2011Config parse_zhao2011_config(const ConfigNode& root) {
   c.filter.initial_velocity_sigma = predictor.get_or<double>("initial_velocity_sigma_mps", c.filter.initial_velocity_sigma);
   const auto model = predictor.get_or<std::string>("motion_model", "constant_velocity");
   if (model == "constant_acceleration") {
+    if (predictor.has("sigma_a_mps2")) {
+      predictor.fail("sigma_a_mps2", "is the constant-velocity model's process noise; the constant-acceleration model takes "
+                                     "sigma_j_mps3 (docs/zhao2011.md, section 4)");
+    }
     c.filter.motion_model = estimation::MotionModel::kConstantAcceleration;
     c.filter.sigma_j = three(predictor, "sigma_j_mps3", c.filter.sigma_j[0]);
     c.filter.initial_acceleration_sigma =

@@ -14,6 +14,7 @@
 
 #include "identification/motor/excitation_log.hpp"
 #include "identification/motor/input_design.hpp"
+#include "tests/identification/motor/motor_test_logs.hpp"
 
 namespace saccade::identification::motor {
 namespace {
@@ -66,17 +67,9 @@ std::string describe(const MotorIdentificationResult& r) {
   return out;
 }
 
-constexpr double kCounts = 65536.0;        // q = 9.59e-5 rad
-constexpr double kCurrentNoise = 2e-3;     // A
-const double kAngleNoise = 2.0 * std::numbers::pi / kCounts / std::sqrt(12.0);  // quantisation std, rad
-
-SensorModel sensors(bool current) {
-  SensorModel s;
-  s.encoder_counts_per_rev = kCounts;
-  s.log_current = current;
-  s.current_noise_std = kCurrentNoise;
-  return s;
-}
+using test_logs::kAngleNoise;
+using test_logs::kCurrentNoise;
+using test_logs::sensors;
 
 double relative_error(double estimate, double true_value) { return std::abs(estimate / true_value - 1.0); }
 
@@ -160,14 +153,7 @@ TEST(IdentifyMotor, WithoutCurrentTheRankDeficiencyIsFoundAndEveryParameterFlagg
 // Over 20 seeds the reported standard deviations match the spread of the estimates (reduced
 // problem: J and R free from a 0.15 s log of the chirp alone; same code path).
 TEST(IdentifyMotor, ReportedStandardDeviationsMatchTheSpreadOverTwentySeeds) {
-  InputDesign chirp;
-  chirp.kind = InputKind::kChirp;
-  chirp.sweep = ChirpSweep::kLog;
-  chirp.amplitude = 3.0;
-  chirp.f0 = 0.5;
-  chirp.f1 = 150.0;
-  chirp.duration = 0.15;
-  const auto input = design_input(chirp, 1e-3);
+  const auto input = test_logs::short_chirp();
   const std::vector<MotorParameter> free = {MotorParameter::kInertia, MotorParameter::kResistance};
   std::vector<std::vector<double>> estimates(free.size());
   std::vector<double> reported(free.size(), 0.0);

@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include <Eigen/Dense>
 
@@ -18,13 +17,13 @@
 #include "identification/motor/log_replay.hpp"
 #include "identification/motor/motor_report.hpp"
 #include "model/config/yaml_config.hpp"
+#include "tests/identification/motor/motor_test_logs.hpp"
 
 namespace saccade::identification::motor {
 namespace {
 
-constexpr double kCounts = 65536.0;
-constexpr double kCurrentNoise = 2e-3;  // A
-const double kAngleNoise = 2.0 * std::numbers::pi / kCounts / std::sqrt(12.0);
+using test_logs::kAngleNoise;
+using test_logs::kCurrentNoise;
 
 /// J, R and b free from a 0.15 s log chirp with the current logged (1 kHz), the noise levels
 /// given and the Huber corner far out, so the fit is plain weighted least squares whose
@@ -45,18 +44,8 @@ MotorIdentificationResult fit(const MotorLog& log) {
 }
 
 MotorLog simulated_log() {
-  InputDesign chirp;
-  chirp.kind = InputKind::kChirp;
-  chirp.sweep = ChirpSweep::kLog;
-  chirp.amplitude = 3.0;
-  chirp.f0 = 0.5;
-  chirp.f1 = 150.0;
-  chirp.duration = 0.15;
-  SensorModel s;
-  s.encoder_counts_per_rev = kCounts;
-  s.log_current = true;
-  s.current_noise_std = kCurrentNoise;
-  return simulate_excitation(model::plants::DcMotorParams{}, design_input(chirp, 1e-3), s, {}, 21).measured;
+  return simulate_excitation(model::plants::DcMotorParams{}, test_logs::short_chirp(), test_logs::sensors(true), {}, 21)
+      .measured;
 }
 
 TEST(MotorCovariance, MatchesTheGaussNewtonCovarianceFromFiniteDifferences) {

@@ -86,8 +86,11 @@ TEST(Zhao2011ConfigErrors, MotionModelAndItsJerkNameFileAndKey) {
   std::string file;
   std::string e = error_for("gate_sigma: 8.0", "gate_sigma: 8.0\n  motion_model: singer", file);
   EXPECT_EQ(e, file + ": predictor.motion_model: must be constant_velocity or constant_acceleration (got 'singer')");
-  e = error_for("gate_sigma: 8.0", "gate_sigma: 8.0\n  motion_model: constant_acceleration\n  sigma_j_mps3: -5", file);
+  e = error_for("sigma_a_mps2: 50.0", "motion_model: constant_acceleration\n  sigma_j_mps3: -5", file);
   EXPECT_EQ(e, file + ": predictor: TargetFilterParams.sigma_j[0] must be finite and > 0 (got -5)");
+  e = error_for("gate_sigma: 8.0", "gate_sigma: 8.0\n  motion_model: constant_acceleration", file);  // rotation.yaml has sigma_a_mps2
+  EXPECT_EQ(e, file + ": predictor.sigma_a_mps2: is the constant-velocity model's process noise; the constant-acceleration "
+                      "model takes sigma_j_mps3 (docs/zhao2011.md, section 4)");
 }
 
 }  // namespace
