@@ -5,7 +5,13 @@
 # fits a DC motor axis, not a velocity-commanded unit), so this is the uncertainty of those
 # chosen values: one standard deviation of 20 % each, uncorrelated. An identification of the
 # unit (a velocity-step log: delay and first-order lag with their Ceres covariance) would
-# replace it in the same format (verification/monte_carlo.hpp).
+# replace it in the same format (verification/monte_carlo.hpp). Not done yet (issue 14, item 5),
+# for want of: a velocity-step experiment of the PTU model or its simulated device writing a
+# log (t, velocity command, measured rate), as motor_excitation does for the DC axis; a
+# latency model Ceres can differentiate (the unit's latency is a delay line of whole 1/300 s
+# steps, so the fit needs a continuous delay of the held command, or a search over the step
+# count with the lag fitted at each); and steps small enough that the 30 rad/s^2 acceleration
+# limit stays inactive (|step| < a_max tau = 0.9 rad/s), or the limit in the fitted model.
 description: "Oike PTU velocity unit: servo time constant and command latency, estimates (20 % 1 sd)"
 parameters: [servo_time_constant, latency]
 mean: [0.03, 0.02]
