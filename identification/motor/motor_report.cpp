@@ -77,8 +77,8 @@ std::string motor_covariance_yaml(const MotorIdentificationResult& r) {
   if (!r.covariance_available) {
     throw std::invalid_argument(fmt::format(
         "motor log '{}': no covariance to write: the problem is rank deficient (the log does not determine every free "
-        "parameter; see the warnings), so the parameters have no finite covariance: fix the undetermined ones (--free) "
-        "or add excitation",
+        "parameter; run without --covariance for the warnings that name them), so the parameters have no finite "
+        "covariance: fix the undetermined ones (--free) or add excitation",
         r.source));
   }
   const size_t n = r.estimates.size();
