@@ -133,13 +133,17 @@ StereoTrackerBlock::StereoTrackerBlock(const StereoTrackerParams& params)
   declare_output(model::PortSpec::vector("target", 3, "m"));
   declare_output(model::PortSpec::vector("distance", 2, "m"));
   declare_output(model::PortSpec::vector("status", 2, "1"));
-  declare_discrete_state(kStateSize);
+  if (params_.partner_delay_frames < 0 || params_.partner_delay_frames > 30) {
+    throw std::invalid_argument("StereoTrackerBlock: partner_delay_frames must be in 0..30");
+  }
+  declare_discrete_state(kStateSize + 2 * PartnerObservation::kPackedSize * params_.partner_delay_frames);
 }
 
 StereoFrameResult StereoTrackerBlock::process(bool initialised, const std::array<KMeansTrackerState, 2>& states,
                                               const std::array<cv::Mat, 2>& frames,
                                               const std::array<Eigen::Vector2d, 2>& angles,
-                                              const std::array<double, 2>& focal_lengths) const {
+                                              const std::array<double, 2>& focal_lengths,
+                                              const std::array<PartnerObservation, 2>& partner) const {
   StereoFrameResult r;
   std::array<KMeansTrackerState, 2> in = states;
   if (!initialised) {
@@ -155,29 +159,65 @@ StereoFrameResult StereoTrackerBlock::process(bool initialised, const std::array
     r.states[i] = step.state;
     r.status[i] = step.status;
   }
-  r.decision = decide_coupling(params_.method, r.states[0].reliability, r.states[1].reliability);
   const std::array<std::optional<model::optics::CameraView>, 2> views = {
       params_.cameras[0].view(focal_lengths[0], angles[0][0], angles[0][1]),
       params_.cameras[1].view(focal_lengths[1], angles[1][0], angles[1][1])};
-  if (!views[0] || !views[1]) return r;  // no valid zoom: no epipolar shift, no triangulation
-  for (size_t i = 0; i < 2; ++i) r.centres_B[i] = views[i]->centre_W();
-  const size_t c = r.decision.constrained == StereoCamera::kLeft ? 0 : 1;
-  const size_t ref = 1 - c;
-  if (r.decision.weight > 0.0) {
-    // Eq. (11)-(12) in the constrained camera's ideal pixels, where the epipolar curve is a line.
-    const model::optics::CameraIntrinsics& K = views[c]->intrinsics;
-    const Eigen::Vector2d centre = r.states[c].ellipse.centre;
-    const Eigen::Vector2d ideal = K.ideal_pixel(centre);
-    const auto line = model::optics::epipolar_line(*views[ref], r.states[ref].ellipse.centre, *views[c]);
-    r.shift = epipolar_centre_shift(line, ideal, r.decision.weight, params_.max_line_angle);
-    r.applied_shift = K.distortion_free() ? r.shift.shift : Eigen::Vector2d(K.pixel_from_ideal(ideal + r.shift.shift) - centre);
-    r.states[c] = shift_ellipse_centre(r.states[c], r.applied_shift);
+  if (params_.partner_delay_frames == 0) {
+    r.decision = decide_coupling(params_.method, r.states[0].reliability, r.states[1].reliability);
+    if (!views[0] || !views[1]) return r;  // no valid zoom: no epipolar shift, no triangulation
+    const size_t c = r.decision.constrained == StereoCamera::kLeft ? 0 : 1;
+    const size_t ref = 1 - c;
+    if (r.decision.weight > 0.0) constrain(r, c, *views[c], *views[ref], r.states[ref].ellipse.centre, r.decision.weight);
+  } else {
+    // Two computers: each decides with its own reliability now and the partner's stale one.
+    r.decision = CouplingDecision{StereoCamera::kRight, 0.0};
+    const std::array<KMeansTrackerState, 2> own = r.states;  // both decide on their own unshifted centres
+    for (size_t c = 0; c < 2; ++c) {
+      const PartnerObservation& p = partner[1 - c];
+      if (!p.valid || !views[c]) continue;
+      const double r_left = c == 0 ? own[0].reliability : p.reliability;
+      const double r_right = c == 1 ? own[1].reliability : p.reliability;
+      const CouplingDecision d = decide_coupling(params_.method, r_left, r_right);
+      const size_t dc = d.constrained == StereoCamera::kLeft ? 0 : 1;
+      if (dc != c || !(d.weight > 0.0)) continue;
+      const auto view_p = params_.cameras[1 - c].view(p.focal_length, p.angles[0], p.angles[1]);
+      if (!view_p) continue;
+      StereoFrameResult one = r;
+      constrain(one, c, *views[c], *view_p, p.centre, d.weight);
+      r.states[c] = one.states[c];
+      if (d.weight > r.decision.weight) {
+        r.decision = d;
+        r.shift = one.shift;
+        r.applied_shift = one.applied_shift;
+      }
+    }
+    if (!views[0] || !views[1]) {
+      for (size_t i = 0; i < 2; ++i) r.observed[i] = {true, r.states[i].ellipse.centre, angles[i], focal_lengths[i], r.states[i].reliability};
+      return r;
+    }
+  }
+  for (size_t i = 0; i < 2; ++i) {
+    r.centres_B[i] = views[i]->centre_W();
+    r.observed[i] = {true, r.states[i].ellipse.centre, angles[i], focal_lengths[i], r.states[i].reliability};
   }
   r.target_B = triangulate_midpoint(views[0]->centre_W(),
                                     model::optics::visual_line_direction(*views[0], r.states[0].ellipse.centre),
                                     views[1]->centre_W(),
                                     model::optics::visual_line_direction(*views[1], r.states[1].ellipse.centre));
   return r;
+}
+
+void StereoTrackerBlock::constrain(StereoFrameResult& r, size_t c, const model::optics::CameraView& view_c,
+                                   const model::optics::CameraView& view_ref, const Eigen::Vector2d& centre_ref,
+                                   double w) const {
+  // Eq. (11)-(12) in the constrained camera's ideal pixels, where the epipolar curve is a line.
+  const model::optics::CameraIntrinsics& K = view_c.intrinsics;
+  const Eigen::Vector2d centre = r.states[c].ellipse.centre;
+  const Eigen::Vector2d ideal = K.ideal_pixel(centre);
+  const auto line = model::optics::epipolar_line(view_ref, centre_ref, view_c);
+  r.shift = epipolar_centre_shift(line, ideal, w, params_.max_line_angle);
+  r.applied_shift = K.distortion_free() ? r.shift.shift : Eigen::Vector2d(K.pixel_from_ideal(ideal + r.shift.shift) - centre);
+  r.states[c] = shift_ellipse_centre(r.states[c], r.applied_shift);
 }
 
 StereoFrameResult StereoTrackerBlock::compute(const model::BlockState& x, const model::InputPorts& u) const {
@@ -199,16 +239,35 @@ StereoFrameResult StereoTrackerBlock::compute(const model::BlockState& x, const 
     r.status = {TrackStatus::kBadFrame, TrackStatus::kBadFrame};
     return r;
   }
-  return process(initialised, states, frames, {Eigen::Vector2d(u[2]), Eigen::Vector2d(u[3])}, {u[4][0], u[5][0]});
+  std::array<PartnerObservation, 2> partner;
+  if (const int d = params_.partner_delay_frames; d > 0 && initialised) {
+    // The oldest slot of the line: each camera's observation of D frames ago.
+    const int base = kStateSize + 2 * PartnerObservation::kPackedSize * (d - 1);
+    for (size_t i = 0; i < 2; ++i) {
+      const auto v = x.xd.segment(base + PartnerObservation::kPackedSize * static_cast<int>(i), PartnerObservation::kPackedSize);
+      partner[i] = {v[0] > 0.5, Eigen::Vector2d(v[1], v[2]), Eigen::Vector2d(v[3], v[4]), v[5], v[6]};
+    }
+  }
+  return process(initialised, states, frames, {Eigen::Vector2d(u[2]), Eigen::Vector2d(u[3])}, {u[4][0], u[5][0]}, partner);
 }
 
 void StereoTrackerBlock::write_state(const StereoFrameResult& r, const model::BlockState& x,
-                                     Eigen::Ref<Eigen::VectorXd> xd_next) {
+                                     Eigen::Ref<Eigen::VectorXd> xd_next) const {
   constexpr int n = KMeansTrackerState::kPackedSize;
   if (r.status[0] == TrackStatus::kBadFrame && x.xd[0] < 0.5) return;  // nothing to initialise from
   xd_next[0] = 1.0;
   r.states[0].pack(xd_next.segment(1, n));
   r.states[1].pack(xd_next.segment(1 + n, n));
+  if (const int d = params_.partner_delay_frames; d > 0) {
+    // The link's line: shift by one frame, this frame's observations (a bad frame sends none) first.
+    constexpr int slot = 2 * PartnerObservation::kPackedSize;
+    for (int j = d - 1; j >= 1; --j) xd_next.segment(kStateSize + slot * j, slot) = x.xd.segment(kStateSize + slot * (j - 1), slot);
+    for (size_t i = 0; i < 2; ++i) {
+      const PartnerObservation& o = r.observed[i];
+      auto v = xd_next.segment(kStateSize + PartnerObservation::kPackedSize * static_cast<int>(i), PartnerObservation::kPackedSize);
+      v << (o.valid ? 1.0 : 0.0), o.centre.x(), o.centre.y(), o.angles.x(), o.angles.y(), o.focal_length, o.reliability;
+    }
+  }
 }
 
 void StereoTrackerBlock::write_outputs(const StereoFrameResult& r, model::OutputPorts& y) {

@@ -48,6 +48,22 @@ struct StereoTrackerParams {
   std::array<TrackerInitialisation, 2> initialisation;   ///< [left, right]
   double period = 1.0 / 30.0;                            ///< frame period [s]
   double offset = 0.0;                                   ///< first frame instant [s]
+  /// The two computers of Oike et al. (Sec. 2; world.imperfections.partner_link): each camera's
+  /// tracker uses the partner's observation (target centre, reliability, angles, focal length)
+  /// of `partner_delay_frames` frames ago. 0: both trackers share the same frame's data (one
+  /// block, one instant).
+  int partner_delay_frames = 0;
+};
+
+/// What one camera's computer sends its partner after a frame: its (final) target centre, its
+/// reliability and the unit's pose and zoom at the exposure.
+struct PartnerObservation {
+  bool valid = false;  ///< false before the first frame has arrived
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  Eigen::Vector2d angles = Eigen::Vector2d::Zero();
+  double focal_length = 0.0;
+  double reliability = 0.0;
+  static constexpr int kPackedSize = 7;
 };
 
 /// Reads a KMeansTrackerParams mapping (non_target_centres, mass_percent, colour_weights [3],
@@ -70,6 +86,7 @@ struct StereoFrameResult {
   Eigen::Vector2d applied_shift = Eigen::Vector2d::Zero();  ///< the constrained centre's move [px]
   std::optional<Eigen::Vector3d> target_B;     ///< triangulated target centre
   std::array<Eigen::Vector3d, 2> centres_B{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  ///< optical centres
+  std::array<PartnerObservation, 2> observed;  ///< what each camera's computer sends after this frame
 };
 
 /// Stereo K-means tracking (both cameras) as a sampled block (period = frame period).
@@ -84,7 +101,15 @@ struct StereoFrameResult {
 ///     distortion the line and the shift are in the camera's ideal pixels
 ///     (model/optics/epipolar_geometry.hpp) and the shifted centre is mapped back to pixels;
 ///  5. triangulate the two visual lines through the (shifted) centres (triangulate_midpoint).
-/// State x_d = [initialised, packed left state, packed right state] (1 + 2 * kPackedSize).
+/// With partner_delay_frames D > 0 (two computers), steps 3-4 run per camera c on c's own
+/// computer: decide_coupling(method, R_c now, R_partner D frames ago) and, if c is the one
+/// constrained, the epipolar line of the partner's centre of D frames ago through the partner's
+/// view of then, in c's view now. Both, one or neither camera may then be constrained (stale
+/// reliabilities need not agree); `constrained` and `weight` report the camera with the larger
+/// applied weight. No constraint until the first partner observation has arrived. The
+/// triangulation (zoom and focus) keeps the same frame's centres.
+/// State x_d = [initialised, packed left state, packed right state] (1 + 2 * kPackedSize), then
+/// for D > 0 the last D frames' observations of both cameras (newest first, PartnerObservation).
 /// Outputs are this frame's results (direct feedthrough from the frames and angles: the image
 /// is processed within the frame, as in the paper's loop); a frame that is not CV_8UC3 leaves
 /// the state unchanged (status kBadFrame).
@@ -125,10 +150,13 @@ class StereoTrackerBlock final : public model::Block {
 
   /// One frame on explicit states (what update() and output() do). `initialised` false runs the
   /// initialisation first. @throws std::invalid_argument only from the initialisation.
+  /// `partner` (used only with partner_delay_frames > 0): each camera's observation of D frames
+  /// ago, [left, right].
   [[nodiscard]] StereoFrameResult process(bool initialised, const std::array<KMeansTrackerState, 2>& states,
                                           const std::array<cv::Mat, 2>& frames,
                                           const std::array<Eigen::Vector2d, 2>& angles,
-                                          const std::array<double, 2>& focal_lengths) const;
+                                          const std::array<double, 2>& focal_lengths,
+                                          const std::array<PartnerObservation, 2>& partner = {}) const;
 
   [[nodiscard]] const StereoTrackerParams& params() const { return params_; }
   [[nodiscard]] const KMeansTracker& tracker() const { return tracker_; }
@@ -137,7 +165,11 @@ class StereoTrackerBlock final : public model::Block {
  private:
   StereoFrameResult compute(const model::BlockState& x, const model::InputPorts& u) const;
   static void write_outputs(const StereoFrameResult& r, model::OutputPorts& y);
-  static void write_state(const StereoFrameResult& r, const model::BlockState& x, Eigen::Ref<Eigen::VectorXd> xd_next);
+  void write_state(const StereoFrameResult& r, const model::BlockState& x, Eigen::Ref<Eigen::VectorXd> xd_next) const;
+  /// The epipolar shift of camera c's centre in r (eq. 11-12) by the line of the reference
+  /// observation (its centre in its view) with weight w.
+  void constrain(StereoFrameResult& r, size_t c, const model::optics::CameraView& view_c,
+                 const model::optics::CameraView& view_ref, const Eigen::Vector2d& centre_ref, double w) const;
   StereoTrackerParams params_;
   KMeansTracker tracker_;
 };

@@ -2,6 +2,7 @@
 #include "systems/oike2007/oike_experiments.hpp"
 
 #include "systems/oike2007/oike_live_view.hpp"
+#include "systems/oike2007/oike_pendulum_study.hpp"
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <numbers>
 #include <numeric>
@@ -57,11 +59,12 @@ std::vector<int> read_frames(const ConfigNode& n, const char* key, int frames) {
   return v;
 }
 
-/// Camera i at frame k of a run: the camera model at the run's focal length and the unit's pose
-/// at the run's angles (the geometry the renderer and the tracker use). Empty for an invalid
+/// Camera i at frame k of a run as the system sees it: the camera model at the run's focal
+/// length and the unit's pose at the angles the controller read (the geometry the tracker uses;
+/// the renderer's too unless world.imperfections make them differ). Empty for an invalid
 /// focal length.
 std::optional<model::optics::CameraView> view_of(const OikeSystemConfig& c, const OikeRun& run, size_t k, int i) {
-  const auto& q = run.angles[k][static_cast<size_t>(i)];
+  const auto& q = (run.readout_angles.empty() ? run.angles : run.readout_angles)[k][static_cast<size_t>(i)];
   return fv_ptz_geometry(c, i).view(run.focal_length[k][static_cast<size_t>(i)], q[0], q[1]);
 }
 
@@ -134,17 +137,17 @@ OikeRun run_oike_system(const OikeSystemConfig& c, const OikeScene& scene, Coupl
   if (live) live->attach(sim, model::Period{T, 0.0}, std::make_unique<OikeLiveView>(d, oike_tracker_params(c, method)));
   const char* side[2] = {"left", "right"};
   struct Loc {
-    model::PortLocator centre, angles, s, focal, focus, frame;
+    model::PortLocator centre, angles, readout, s, focal, focus, frame;
   };
   std::array<Loc, 2> loc;
   std::vector<model::PortLocator> all;
   for (int i = 0; i < 2; ++i) {
     const std::string s = side[i];
     loc[static_cast<size_t>(i)] = {d.output_locator("tracker.centre_" + s), d.output_locator("ptu_" + s + ".angles"),
-                                   d.output_locator("angle_" + s + ".s"), d.output_locator("zoom_" + s + ".focal_length"),
+                                   d.output_locator(oike_angle_readout_port(c, i)), d.output_locator("angle_" + s + ".s"), d.output_locator("zoom_" + s + ".focal_length"),
                                    d.output_locator("focus_" + s + ".focus_distance"), d.output_locator("cam_" + s + ".frame")};
     const auto& l = loc[static_cast<size_t>(i)];
-    all.insert(all.end(), {l.centre, l.angles, l.s, l.focal, l.focus, l.frame});
+    all.insert(all.end(), {l.centre, l.angles, l.readout, l.s, l.focal, l.focus, l.frame});
   }
   const auto rel = d.output_locator("tracker.reliability"), w = d.output_locator("tracker.weight"),
              con = d.output_locator("tracker.constrained"), size = d.output_locator("tracker.size");
@@ -155,19 +158,23 @@ OikeRun run_oike_system(const OikeSystemConfig& c, const OikeScene& scene, Coupl
   all.insert(all.end(), {status, lost, command[0], command[1], rates[0], rates[1]});
 
   OikeRun run;
-  const std::array<estimation::kmeans::StereoCameraGeometry, 2> geometry = {fv_ptz_geometry(c, 0), fv_ptz_geometry(c, 1)};
+  // Ground truth through the true cameras (the world's: the model unless calibration error).
+  const std::array<estimation::kmeans::StereoCameraGeometry, 2> geometry = {fv_ptz_world_geometry(c, 0),
+                                                                            fv_ptz_world_geometry(c, 1)};
+  const bool readout = c.imperfections.pan_tilt_readout.enabled();
   std::vector<char> keep(static_cast<size_t>(c.frames), 0);
   for (int k : keep_frames) keep[static_cast<size_t>(k)] = 1;
   sim.add_monitor(model::Period{T, 0.0}, all, [&](double t, const model::DiagramContext& ctx) {
     const size_t k = run.centre.size();
     if (k >= static_cast<size_t>(c.frames)) return;
     const Eigen::Vector3d p_W = scene.trajectory->at(t).p_W;
-    std::array<Eigen::Vector2d, 2> centre, angles, s, truth;
+    std::array<Eigen::Vector2d, 2> centre, angles, read, s, truth;
     std::array<double, 2> focal{}, focus{}, dist{};
     std::array<cv::Mat, 2> frames;
     for (size_t i = 0; i < 2; ++i) {
       centre[i] = ctx.output(loc[i].centre).vector;
       angles[i] = ctx.output(loc[i].angles).vector;
+      read[i] = ctx.output(loc[i].readout).vector;
       s[i] = ctx.output(loc[i].s).vector;
       focal[i] = ctx.output(loc[i].focal).vector[0];
       focus[i] = ctx.output(loc[i].focus).vector[0];
@@ -175,11 +182,13 @@ OikeRun run_oike_system(const OikeSystemConfig& c, const OikeScene& scene, Coupl
       const auto view = geometry[i].view(focal[i], angles[i][0], angles[i][1]);
       const auto px = view ? view->intrinsics.project(view->X_WC.inverse() * p_W) : std::nullopt;
       truth[i] = px ? *px : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
-      dist[i] = (p_W - c.centre(static_cast<int>(i))).norm();
+      dist[i] = view && c.imperfections.calibration.enabled() ? (p_W - view->centre_W()).norm()
+                                                              : (p_W - c.centre(static_cast<int>(i))).norm();
       if (keep[k]) frames[i] = ctx.output(loc[i].frame).frame.clone();
     }
     run.centre.push_back(centre);
     run.angles.push_back(angles);
+    if (readout) run.readout_angles.push_back(read);
     run.s.push_back(s);
     run.truth_px.push_back(truth);
     run.focal_length.push_back(focal);
@@ -206,11 +215,14 @@ OikeRun run_oike_system(const OikeSystemConfig& c, const OikeScene& scene, Coupl
   return run;
 }
 
-std::vector<double> optical_axis_plane_error(const OikeSystemConfig& c, const OikeRun& run) {
+std::vector<double> optical_axis_plane_error(const OikeSystemConfig& c, const OikeRun& run, Table1Measure measure) {
   std::vector<double> e;
-  const Eigen::Vector3d baseline = c.centre(1) - c.centre(0);
-  const std::array<std::shared_ptr<const model::optics::CameraHead>, 2> units = {fv_ptz_head(c, 0), fv_ptz_head(c, 1)};
-  for (const auto& q : run.angles) {
+  const bool truth = measure == Table1Measure::kTruth;
+  const std::array<std::shared_ptr<const model::optics::CameraHead>, 2> units =
+      truth ? std::array{fv_ptz_world_head(c, 0), fv_ptz_world_head(c, 1)} : std::array{fv_ptz_head(c, 0), fv_ptz_head(c, 1)};
+  const Eigen::Vector3d baseline = units[1]->X_WC(1, 0.0, 0.0).translation() - units[0]->X_WC(1, 0.0, 0.0).translation();
+  const auto& angles = truth || run.readout_angles.empty() ? run.angles : run.readout_angles;
+  for (const auto& q : angles) {
     // The optical axes z_C in W, R_WC e_z, of the cameras at the run's angles.
     e.push_back(model::optics::epipolar_plane_normal_angle(baseline, units[0]->X_WC(1, q[0][0], q[0][1]).linear().col(2),
                                                            units[1]->X_WC(1, q[1][0], q[1][1]).linear().col(2)));
@@ -243,11 +255,12 @@ namespace {
 /// Table 1's errors per frame [deg]: between the optical axes' planes, and between the
 /// planes of the visual lines through the tracked centres.
 struct PlaneErrors {
-  std::vector<double> axes_deg, centres_deg;
+  std::vector<double> axes_deg, centres_deg, truth_deg;
 };
 PlaneErrors plane_errors_deg(const OikeSystemConfig& c, const OikeRun& r) {
   PlaneErrors e;
   for (double x : optical_axis_plane_error(c, r)) e.axes_deg.push_back(kDeg * x);
+  for (double x : optical_axis_plane_error(c, r, Table1Measure::kTruth)) e.truth_deg.push_back(kDeg * x);
   for (size_t k = 0; k < e.axes_deg.size(); ++k) {
     const auto left = view_of(c, r, k, 0);
     const auto right = view_of(c, r, k, 1);
@@ -263,6 +276,7 @@ nlohmann::json pendulum_figures(const OikeSystemConfig& c, const OikeRun& r) {
   const PlaneErrors err = plane_errors_deg(c, r);
   const auto t1 = abs_stats(err.axes_deg);
   const auto t1c = abs_stats(err.centres_deg);
+  const auto t1t = abs_stats(err.truth_deg);
   std::vector<double> h, v;
   for (int cam = 0; cam < 2; ++cam) {
     const auto eh = inter_frame_error(r, cam, 0), ev = inter_frame_error(r, cam, 1);
@@ -272,11 +286,32 @@ nlohmann::json pendulum_figures(const OikeSystemConfig& c, const OikeRun& r) {
   const auto sh = abs_stats(h), sv = abs_stats(v);
   return {{"table1", {{"avg_deg", t1.avg}, {"dev_deg", t1.dev}}},
           {"table1_target_lines", {{"avg_deg", t1c.avg}, {"dev_deg", t1c.dev}}},
+          {"table1_truth", {{"avg_deg", t1t.avg}, {"dev_deg", t1t.dev}}},
           {"table2", {{"horizontal", {{"avg_deg", sh.avg}, {"dev_deg", sh.dev}}}, {"vertical", {{"avg_deg", sv.avg}, {"dev_deg", sv.dev}}}}},
           {"central_third_fraction", central_third_fraction(c, r)}};
 }
 
 namespace {
+
+/// One study point: the system, the scene, the runs and their variation.
+struct PendulumPoint {
+  OikeSystemConfig config;
+  OikeScene scene;
+};
+
+/// The system and the scene of a pendulum config's root.
+PendulumPoint read_point(const ConfigNode& root) {
+  OikeSystemConfig config = OikeSystemConfig::from_yaml(root);
+  OikeScene scene = OikeScene::from_yaml(root.child("scene"), config.frames / config.frame_rate);
+  return PendulumPoint{std::move(config), std::move(scene)};
+}
+
+/// The figures of one run of one method (pendulum_figures + mean_weight).
+nlohmann::json run_figures(const OikeSystemConfig& c, const OikeRun& r) {
+  nlohmann::json f = pendulum_figures(c, r);
+  f["mean_weight"] = std::accumulate(r.weight.begin(), r.weight.end(), 0.0) / static_cast<double>(r.weight.size());
+  return f;
+}
 
 class PendulumExperiment final : public Experiment {
  public:
@@ -284,67 +319,181 @@ class PendulumExperiment final : public Experiment {
 
  public:
   explicit PendulumExperiment(const ConfigNode& root)
-      : config_(OikeSystemConfig::from_yaml(root)),
-        scene_(OikeScene::from_yaml(root.child("scene"), config_.frames / config_.frame_rate)),
-        strip_(read_frames(root, "strip_frames", config_.frames)) {
+      : base_(read_point(root)), strip_(read_frames(root, "strip_frames", base_.config.frames)) {
     for (int m : root.get_list<int>("methods")) {
       if (m < 1 || m > 3) root.fail("methods", "must list methods 1, 2 or 3");
       methods_.push_back(static_cast<CouplingMethod>(m));
     }
     if (methods_.empty()) root.fail("methods", "must list at least one of the methods 1, 2, 3 (an empty list compares nothing)");
+    runs_ = root.get_or_in("runs", 1, 1, 1000);
+    if (const auto v = root.optional_child("release_variation")) {
+      variation_ = ReleaseVariation::from_yaml(*v);
+      if (!base_.scene.pendulum) root.fail("release_variation", "needs scene.trajectory.kind pendulum");
+    }
+    if (const auto sw = root.optional_child("sweep")) {
+      sweep_ = SweepSpec::from_yaml(*sw, root);
+      // Every point is read (and refused) before anything runs.
+      for (double value : sweep_->values) {
+        const auto doc = sweep_point_document(root.file(), *sweep_, value);
+        points_.push_back(read_point(doc.root()));
+      }
+    }
   }
 
   void run(const std::filesystem::path& out) const override {
+    if (sweep_) {
+      run_sweep(out);
+    } else {
+      run_single(out);
+    }
+  }
+
+ private:
+  /// Run r's system and scene: the release drawn for r and sensor noise streams 2 r, 2 r + 1.
+  [[nodiscard]] PendulumPoint run_point(const PendulumPoint& p, int r) const {
+    PendulumPoint q = p;
+    q.config.noise_run = r;
+    if (variation_.enabled) {
+      const Release rel = draw_release(variation_, r);
+      q.scene = p.scene.released(rel.theta0_offset, rel.lead);
+    }
+    return q;
+  }
+
+  void run_single(const std::filesystem::path& out) const {
     Summary summary;
     summary.title = "Oike et al. 2007, Sec. 6.1: comparative pendulum experiment";
     model::io::Figure fig10;
     fig10.title = "Fig. 10: angle between the epipolar-plane normals of the two optical axes";
     model::io::PlotPanel panel{"", "frame", "error [deg]", {}, false, false, ""};
-    std::string csv = "method,frame,error_deg,error_centre_deg,s_left_pan,s_left_tilt,s_right_pan,s_right_tilt,R_left,R_right,w,constrained\n";
+    std::string csv = "method,frame,error_deg,error_centre_deg,s_left_pan,s_left_tilt,s_right_pan,s_right_tilt,R_left,R_right,w,constrained,"
+                      "error_truth_deg,run\n";
     SimulationTimer clock;
-    const double simulated = config_.frames / config_.frame_rate;
+    const double simulated = base_.config.frames / base_.config.frame_rate;
     std::optional<view::SimulationView> live;
     if (const auto v = live_view()) live.emplace(*v, "Oike et al. 2007, Sec. 6.1: pendulum, methods in turn (saccade simulate)");
     for (const auto method : methods_) {
       const int m = static_cast<int>(method);
-      const auto r = clock.time(simulated, [&] { return run_oike_system(config_, scene_, method, strip_, live ? &*live : nullptr); });
-      const PlaneErrors err = plane_errors_deg(config_, r);
-      const std::vector<double>& err_deg = err.axes_deg;
-      const std::vector<double>& err_centre = err.centres_deg;
-      for (size_t k = 0; k < err_deg.size(); ++k) {
-        csv += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{}\n", m, k, err_deg[k],
-                           err_centre[k], kDeg * r.s[k][0][0], kDeg * r.s[k][0][1], kDeg * r.s[k][1][0],
-                           kDeg * r.s[k][1][1], r.reliability[k][0], r.reliability[k][1], r.weight[k], r.constrained[k]);
+      std::vector<nlohmann::json> per_run;
+      for (int run = 0; run < runs_; ++run) {
+        const PendulumPoint p = run_point(base_, run);
+        const std::vector<int> keep = run == 0 ? strip_ : std::vector<int>{};
+        const auto r = clock.time(simulated, [&] { return run_oike_system(p.config, p.scene, method, keep, live ? &*live : nullptr); });
+        const PlaneErrors err = plane_errors_deg(p.config, r);
+        for (size_t k = 0; k < err.axes_deg.size(); ++k) {
+          csv += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.4f},{:.4f},{},{:.6f},{}\n", m, k,
+                             err.axes_deg[k], err.centres_deg[k], kDeg * r.s[k][0][0], kDeg * r.s[k][0][1],
+                             kDeg * r.s[k][1][0], kDeg * r.s[k][1][1], r.reliability[k][0], r.reliability[k][1],
+                             r.weight[k], r.constrained[k], err.truth_deg[k], run);
+        }
+        per_run.push_back(run_figures(p.config, r));
+        if (run == 0) {
+          panel.series.push_back({frame_axis(err.axes_deg.size()), err.axes_deg, fmt::format("Method {}", m), "lines"});
+          write_strips(p.config, r, strip_, out / fmt::format("strips_method{}.png", m), true);
+          summary.plots.push_back(fmt::format("strips_method{}.png", m));
+        }
       }
       const std::string key = fmt::format("method{}", m);
-      const nlohmann::json figures = pendulum_figures(config_, r);
-      for (const char* name : {"table1", "table1_target_lines", "table2", "central_third_fraction"}) {
+      const nlohmann::json figures = aggregate_runs(per_run);
+      for (const char* name : {"table1", "table1_target_lines", "table1_truth", "table2", "central_third_fraction", "mean_weight"}) {
         summary.figures[name][key] = figures[name];
       }
-      double w_mean = std::accumulate(r.weight.begin(), r.weight.end(), 0.0) / static_cast<double>(r.weight.size());
-      summary.figures["mean_weight"][key] = w_mean;
-      panel.series.push_back({frame_axis(err_deg.size()), err_deg, fmt::format("Method {}", m), "lines"});
-      write_strips(config_, r, strip_, out / fmt::format("strips_method{}.png", m), true);
-      summary.plots.push_back(fmt::format("strips_method{}.png", m));
+      if (runs_ > 1) {
+        for (const auto& f : per_run) summary.figures["table1_runs"][key].push_back(f["table1"]["avg_deg"]);
+      }
     }
+    if (runs_ > 1) summary.figures["runs"] = runs_;
     record_real_time_factor(summary, clock);
     write_file_atomically(out / "log.csv", csv);
     fig10.panels.push_back(panel);
     add_plot(summary, fig10, out, "fig10_error.png");
     summary.notes.push_back(
         "table1: |angle| between the normals of the planes through the baseline and each camera's optical axis "
-        "(average and standard deviation over the frames, degrees); table1_target_lines: the same with the visual "
-        "lines through the tracked target centres. table2: |s_t - s_(t-1)| per axis, both cameras pooled. "
+        "(average and standard deviation over the frames, degrees), measured as the paper did, by the system itself: its "
+        "camera model at the angles it read; table1_truth: the same through the true cameras at the true angles (equal "
+        "without world.imperfections); table1_target_lines: the system's measure with the visual lines through the "
+        "tracked target centres. table2: |s_t - s_(t-1)| per axis, both cameras pooled. With runs: N every figure is "
+        "the mean over the runs and avg_deg_ci95 its 95 % Student-t interval (log.csv and Fig. 10: every run / run 0). "
         "Paper: Table 1 0.84/0.28, 1.06/0.71, 0.33/0.20; Table 2 1:h 3.8/2.7, 3:h 3.7/2.5, 1:v 3.5/2.2, 3:v 3.8/2.9. "
-        "See docs/oike2007.md.");
+        "See docs/oike2007.md and docs/imperfections.md.");
     write_summary(summary, out);
   }
 
- private:
-  OikeSystemConfig config_;
-  OikeScene scene_;
+  void run_sweep(const std::filesystem::path& out) const {
+    Summary summary;
+    summary.title = fmt::format("Oike et al. 2007, Sec. 6.1: Table 1 against {} ({})", sweep_->name, sweep_->key);
+    SimulationTimer clock;
+    std::string csv = "value,method,avg_deg,dev_deg,avg_deg_ci95_lo,avg_deg_ci95_hi,truth_avg_deg,truth_dev_deg,"
+                      "truth_avg_deg_ci95_lo,truth_avg_deg_ci95_hi,runs\n";
+    // [measure][method] -> averages per value
+    std::map<int, std::vector<double>> avg, truth;
+    for (size_t v = 0; v < points_.size(); ++v) {
+      const PendulumPoint& point = points_[v];
+      const double simulated = point.config.frames / point.config.frame_rate;
+      for (const auto method : methods_) {
+        const int m = static_cast<int>(method);
+        std::vector<nlohmann::json> per_run;
+        for (int run = 0; run < runs_; ++run) {
+          fmt::print("sweep {} = {}: method {}, run {} of {}\n", sweep_->name, sweep_->values[v], m, run + 1, runs_);
+          const PendulumPoint p = run_point(point, run);
+          const auto r = clock.time(simulated, [&] { return run_oike_system(p.config, p.scene, method, {}); });
+          per_run.push_back(run_figures(p.config, r));
+        }
+        const nlohmann::json f = aggregate_runs(per_run);
+        const auto ci = [](const nlohmann::json& t, int i) {
+          return t.contains("avg_deg_ci95") ? fmt::format("{:.6g}", t["avg_deg_ci95"][i].get<double>()) : std::string();
+        };
+        const auto& t1 = f["table1"];
+        const auto& tt = f["table1_truth"];
+        csv += fmt::format("{},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{},{}\n", sweep_->values[v], m, t1["avg_deg"].get<double>(),
+                           t1["dev_deg"].get<double>(), ci(t1, 0), ci(t1, 1), tt["avg_deg"].get<double>(),
+                           tt["dev_deg"].get<double>(), ci(tt, 0), ci(tt, 1), runs_);
+        avg[m].push_back(t1["avg_deg"].get<double>());
+        truth[m].push_back(tt["avg_deg"].get<double>());
+        const std::string key = fmt::format("method{}", m);
+        summary.figures["sweep"]["table1"][key].push_back(t1);
+        summary.figures["sweep"]["table1_truth"][key].push_back(tt);
+      }
+    }
+    summary.figures["sweep"]["name"] = sweep_->name;
+    summary.figures["sweep"]["key"] = sweep_->key;
+    summary.figures["sweep"]["values"] = sweep_->values;
+    summary.figures["runs"] = runs_;
+    if (avg.count(1) && avg.count(2) && avg.count(3)) {
+      const auto from = [&](std::map<int, std::vector<double>>& a) {
+        const double x = method2_worst_from(sweep_->values, a[1], a[2], a[3]);
+        return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x);
+      };
+      summary.figures["sweep"]["method2_worst_from"] = from(avg);
+      summary.figures["sweep"]["method2_worst_from_truth"] = from(truth);
+    }
+    record_real_time_factor(summary, clock);
+    write_file_atomically(out / fmt::format("sweep_{}.csv", sweep_->name), csv);
+    model::io::Figure fig;
+    fig.title = fmt::format("Table 1 average against {}", sweep_->key);
+    model::io::PlotPanel sys{"measured by the system (the paper's measure)", sweep_->key, "Table 1 avg [deg]", {}, false, false, ""};
+    model::io::PlotPanel tru{"through the true cameras", sweep_->key, "Table 1 avg [deg]", {}, false, false, ""};
+    for (const auto method : methods_) {
+      const int m = static_cast<int>(method);
+      sys.series.push_back({sweep_->values, avg[m], fmt::format("Method {}", m), "linespoints"});
+      tru.series.push_back({sweep_->values, truth[m], fmt::format("Method {}", m), "linespoints"});
+    }
+    fig.panels = {sys, tru};
+    add_plot(summary, fig, out, fmt::format("sweep_{}.png", sweep_->name));
+    summary.notes.push_back(
+        "sweep.table1 / sweep.table1_truth: Table 1 per method at each value (the system's measure / the truth's), the "
+        "mean over the runs with avg_deg_ci95; method2_worst_from: the first value from which Method 2's average exceeds "
+        "both others' at every later value (null: never). See docs/imperfections.md.");
+    write_summary(summary, out);
+  }
+
+  PendulumPoint base_;
   std::vector<int> strip_;
   std::vector<CouplingMethod> methods_;
+  int runs_ = 1;
+  ReleaseVariation variation_;
+  std::optional<SweepSpec> sweep_;
+  std::vector<PendulumPoint> points_;
 };
 
 class HeadExperiment final : public Experiment {

@@ -24,7 +24,9 @@ namespace saccade::systems::oike2007 {
 /// Per-frame record of one run (index k = frame k at t_k = k / frame_rate).
 struct OikeRun {
   std::vector<std::array<Eigen::Vector2d, 2>> centre;   ///< tracker centre per camera [px]
-  std::vector<std::array<Eigen::Vector2d, 2>> angles;   ///< pan, tilt per camera [rad]
+  std::vector<std::array<Eigen::Vector2d, 2>> angles;   ///< pan, tilt per camera [rad], the units' true angles
+  /// The angles the controller read (world.imperfections.pan_tilt_readout); empty: = angles.
+  std::vector<std::array<Eigen::Vector2d, 2>> readout_angles;
   std::vector<std::array<Eigen::Vector2d, 2>> s;        ///< target angle offsets per camera [rad]
   std::vector<std::array<Eigen::Vector2d, 2>> truth_px; ///< true projection of the target centre [px]
   std::vector<std::array<double, 2>> reliability, size_px, focal_length, focus_distance, true_distance;
@@ -42,9 +44,16 @@ struct OikeRun {
                                       estimation::kmeans::CouplingMethod method, const std::vector<int>& keep_frames,
                                       view::SimulationView* live = nullptr);
 
+/// Whose geometry Table 1 is measured with. kSystem: the paper's measure, made by the system
+/// itself, through the controller's camera model at the angles it read (summary `table1`).
+/// kTruth: through the world's true cameras at the units' true angles (`table1_truth`). The two
+/// agree without world.imperfections (calibration error, angle readout).
+enum class Table1Measure { kSystem, kTruth };
 /// Table 1's error per frame: signed angle between the epipolar-plane normals of the two cameras'
-/// optical axes [rad] (model::optics::epipolar_plane_normal_angle).
-[[nodiscard]] std::vector<double> optical_axis_plane_error(const OikeSystemConfig& config, const OikeRun& run);
+/// optical axes [rad] (model::optics::epipolar_plane_normal_angle), the baseline between the
+/// measure's optical centres.
+[[nodiscard]] std::vector<double> optical_axis_plane_error(const OikeSystemConfig& config, const OikeRun& run,
+                                                           Table1Measure measure = Table1Measure::kSystem);
 /// Whether pixel p lies in the camera's image, and in its central third. Pixel centres are at
 /// integers, so the image spans [-0.5, W - 0.5) and its central third [W/3 - 0.5, 2W/3 - 0.5)
 /// (the same in v); NaN is outside both.
@@ -53,7 +62,7 @@ struct OikeRun {
 /// Fraction of frames in which the true target centre lies in the central third of both images.
 [[nodiscard]] double central_third_fraction(const OikeSystemConfig& config, const OikeRun& run);
 /// The Sec. 6.1 figures of one run (one method), as summary.json carries them per method:
-/// {"table1": {avg_deg, dev_deg}, "table1_target_lines": {...}, "table2": {"horizontal":
+/// {"table1": {avg_deg, dev_deg}, "table1_target_lines": {...}, "table1_truth": {...}, "table2": {"horizontal":
 /// {...}, "vertical": {...}}, "central_third_fraction": x}. Uses run.angles, centre, s,
 /// focal_length and truth_px. Also what `saccade run` kind oike2007 reports from its own
 /// ground truth (systems/runs/oike2007_run.cpp).

@@ -4,12 +4,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "estimation/exposure_state.hpp"
 #include "model/config/input_limits.hpp"
 #include "model/diagram_builder.hpp"
+#include "model/imperfections/angle_readout.hpp"
+#include "model/imperfections/calibration_error.hpp"
+#include "model/imperfections/jittered_command_delay.hpp"
 #include "model/optics/camera_head.hpp"
 #include "model/primitives/sources.hpp"
 #include "model/scene/background_config.hpp"
@@ -137,6 +141,18 @@ OikeSystemConfig OikeSystemConfig::from_yaml(const ConfigNode& root) {
     l.acceleration_max = c.ptu.max_acceleration;
   }
   if (const auto lt = root.optional_child("lost_target")) c.lost_target = controllers::TargetLossParams::from_yaml(*lt, c.lost_target);
+  c.imperfections = model::imperfections::WorldImperfections::from_root(root);
+  if (const auto w = root.optional_child("world")) {
+    // The readout's delay and the command jitter live on the PTU's delay-line grid.
+    if (const auto imp = w->optional_child("imperfections")) {
+      const double h = c.ptu.delay_step;
+      const double n = c.imperfections.pan_tilt_readout.delay / h;
+      if (std::abs(n - std::round(n)) > 1e-9 * std::max(1.0, n)) {
+        imp->fail("pan_tilt_readout.delay", fmt::format("must be a whole number of ptu.delay_step ({} s)", h));
+      }
+      if (c.imperfections.partner_link.delay * c.frame_rate > 30.0 + 1e-9) imp->fail("partner_link.delay", "must be at most 30 frames");
+    }
+  }
   return c;
 }
 
@@ -157,10 +173,12 @@ OikeScene OikeScene::from_yaml(const ConfigNode& node, double duration) {
   tr.refuse_renamed("type", "kind");
   const auto type = tr.get<std::string>("kind");
   std::shared_ptr<const model::scene::Trajectory> trajectory;
+  std::optional<PendulumRelease> pendulum;
   if (type == "pendulum") {
-    trajectory = std::make_shared<model::scene::PendulumTrajectory>(
-        vec3(tr, "pivot"), tr.get<double>("length"), tr.get<double>("theta0"), vec3(tr, "swing_direction"),
-        duration + 1.0);
+    pendulum = PendulumRelease{vec3(tr, "pivot"), tr.get<double>("length"), tr.get<double>("theta0"),
+                               vec3(tr, "swing_direction"), duration + 1.0};
+    trajectory = std::make_shared<model::scene::PendulumTrajectory>(pendulum->pivot, pendulum->length, pendulum->theta0,
+                                                                    pendulum->swing_direction, pendulum->duration);
   } else if (type == "linear") {
     trajectory = std::make_shared<model::scene::LinearTrajectory>(vec3(tr, "start"), vec3(tr, "velocity"),
                                                                   tr.get_or("bob_amplitude", 0.0),
@@ -179,7 +197,35 @@ OikeScene OikeScene::from_yaml(const ConfigNode& node, double duration) {
     bn.fail("texel", e.what());  // the background's own checks (sizes, texel, patches), named in this file
   }
   scene->targets.push_back({target, trajectory});
-  return OikeScene{scene, trajectory, target};
+  return OikeScene{scene, trajectory, target, pendulum};
+}
+
+namespace {
+/// A trajectory seen `lead` seconds later: at(t) = base.at(t + lead).
+class LeadTrajectory final : public model::scene::Trajectory {
+ public:
+  LeadTrajectory(std::shared_ptr<const model::scene::Trajectory> base, double lead) : base_(std::move(base)), lead_(lead) {}
+  [[nodiscard]] model::scene::TargetState at(double t) const override { return base_->at(t + lead_); }
+
+ private:
+  std::shared_ptr<const model::scene::Trajectory> base_;
+  double lead_;
+};
+}  // namespace
+
+OikeScene OikeScene::released(double theta0_offset, double release_lead) const {
+  if (!pendulum) throw std::logic_error("OikeScene::released: the trajectory is not a pendulum");
+  if (!(release_lead >= 0.0)) throw std::invalid_argument("OikeScene::released: release_lead must be >= 0");
+  OikeScene out = *this;
+  out.pendulum->theta0 += theta0_offset;
+  std::shared_ptr<const model::scene::Trajectory> swing = std::make_shared<model::scene::PendulumTrajectory>(
+      out.pendulum->pivot, out.pendulum->length, out.pendulum->theta0, out.pendulum->swing_direction,
+      out.pendulum->duration + release_lead);
+  out.trajectory = release_lead > 0.0 ? std::make_shared<LeadTrajectory>(swing, release_lead) : swing;
+  auto s = std::make_shared<model::scene::Scene>(*scene);
+  s->targets.front().trajectory = out.trajectory;
+  out.scene = s;
+  return out;
 }
 
 std::shared_ptr<const model::optics::CameraHead> fv_ptz_head(const OikeSystemConfig& c, int i) {
@@ -203,10 +249,32 @@ estimation::kmeans::StereoCameraGeometry fv_ptz_geometry(const OikeSystemConfig&
   return estimation::kmeans::StereoCameraGeometry{fv_ptz_head(c, i), 1, c.zoom.initial_focal_length};
 }
 
+std::shared_ptr<const model::optics::CameraHead> fv_ptz_world_head(const OikeSystemConfig& c, int i) {
+  const auto& spec = c.imperfections.calibration;
+  if (!spec.enabled()) return fv_ptz_head(c, i);
+  return fv_ptz_true_head(c, i, model::imperfections::draw_calibration_error(spec, c.imperfections.seed, i));
+}
+
+std::shared_ptr<const model::optics::CameraHead> fv_ptz_true_head(const OikeSystemConfig& c, int i,
+                                                                  const model::imperfections::CameraCalibrationError& e) {
+  const auto model_head = fv_ptz_head(c, i);
+  const model::optics::HeadCamera& cam = model_head->camera(1);
+  return std::make_shared<const model::optics::CameraHead>(model::optics::single_camera_unit(
+      c.centre(i) + e.centre, cam.lens, e.true_intrinsics(cam.intrinsics), e.true_rotation(cam.R_HC)));
+}
+
+estimation::kmeans::StereoCameraGeometry fv_ptz_world_geometry(const OikeSystemConfig& c, int i) {
+  return estimation::kmeans::StereoCameraGeometry{fv_ptz_world_head(c, i), 1, c.zoom.initial_focal_length};
+}
+
+int partner_delay_frames(const OikeSystemConfig& c) {
+  return static_cast<int>(std::ceil(c.imperfections.partner_link.delay * c.frame_rate - 1e-9));
+}
+
 model::scene::CameraRenderSettings fv_ptz_render_settings(const OikeSystemConfig& c, int i) {
   model::scene::CameraRenderSettings cs;
   cs.camera_number = 1;
-  cs.noise_stream = i;  // left 0, right 1: both heads' only camera is number 1
+  cs.noise_stream = 2 * c.noise_run + i;  // left 0, right 1 (run 0): both heads' only camera is number 1
   cs.frame_period = 1.0 / c.frame_rate;
   cs.exposure = c.camera.exposure;
   cs.pixel_pitch = c.camera.pixel_pitch;
@@ -221,20 +289,28 @@ estimation::kmeans::StereoTrackerParams oike_tracker_params(const OikeSystemConf
   tp.tracker = c.tracker;
   tp.method = method;
   tp.period = 1.0 / c.frame_rate;
+  tp.partner_delay_frames = partner_delay_frames(c);
   for (int i = 0; i < 2; ++i) tp.cameras[static_cast<size_t>(i)] = fv_ptz_geometry(c, i);
   return tp;
 }
 
 cv::Rect oike_initial_box(const OikeSystemConfig& c, const OikeScene& scene, const Eigen::Vector3d& p0, int i) {
+  return oike_initial_box(c, scene, p0, i, *fv_ptz_head(c, i));
+}
+
+cv::Rect oike_initial_box(const OikeSystemConfig& c, const OikeScene& scene, const Eigen::Vector3d& p0, int i,
+                          const model::optics::CameraHead& unit) {
   // The target is on the platform's axis in the first frame: the box is its projected extent
-  // about the pixel where its centre projects, through camera i's model at the initial zoom.
-  const auto unit = fv_ptz_head(c, i);
-  const model::optics::CameraIntrinsics& K = unit->camera(1).intrinsics;
+  // about the pixel where its centre projects, through the unit's camera at the initial zoom,
+  // the unit aimed by the controller's model.
+  const model::optics::CameraIntrinsics& K = unit.camera(1).intrinsics;
   const Eigen::Vector2d q0 = model::optics::aim_at(c.centre(i), p0);
   Eigen::Vector2d centre(K.cx(), K.cy());
-  if (!unit->camera(1).R_HC.isIdentity(0.0)) {
-    // A calibrated camera turned in its unit: the centre is off the principal point.
-    if (const auto px = K.project(unit->X_WC(1, q0[0], q0[1]).inverse() * p0)) centre = *px;
+  const bool on_axis = unit.camera(1).R_HC.isIdentity(0.0) &&
+                       unit.X_WC(1, 0.0, 0.0).translation().isApprox(c.centre(i), 0.0);
+  if (!on_axis) {
+    // A camera turned or moved in its unit: the centre is off the principal point.
+    if (const auto px = K.project(unit.X_WC(1, q0[0], q0[1]).inverse() * p0)) centre = *px;
   }
   const double z = (p0 - c.centre(i)).norm();
   const double half_w = c.box_scale * K.fx() * scene.target.semi_axes().x() / z;
@@ -313,7 +389,32 @@ void add_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& c, int i,
   const std::string s = i == 0 ? "left" : "right";
   model::plants::PtuVelocityUnitParams ptu = c.ptu;
   ptu.initial_angles = initial_angles;
-  model::plants::add_ptu_velocity_unit(b, "ptu_" + s, ptu);
+  const auto& imp = c.imperfections;
+  if (imp.command_link.enabled()) {
+    // A latency that varies per command in place of the unit's fixed delay line (same ports).
+    model::imperfections::JitteredCommandDelayParams jp;
+    jp.latency = ptu.latency;
+    jp.jitter = imp.command_link.jitter;
+    jp.step = ptu.delay_step;
+    jp.offset = ptu.delay_offset;
+    jp.command_period = 1.0 / c.frame_rate;
+    jp.seed = imp.seed ^ (0x6a697474ULL + static_cast<std::uint64_t>(i));  // one sequence per unit
+    b.add<model::imperfections::JitteredCommandDelay>("ptu_" + s + "_delay", jp);
+    b.add<model::plants::PtuVelocityServo>("ptu_" + s, ptu);
+    b.connect("ptu_" + s + "_delay.y", "ptu_" + s + ".rate_command");
+  } else {
+    model::plants::add_ptu_velocity_unit(b, "ptu_" + s, ptu);
+  }
+  if (imp.pan_tilt_readout.enabled()) {
+    model::imperfections::AngleReadoutParams rp;
+    rp.resolution = imp.pan_tilt_readout.resolution;
+    rp.delay = imp.pan_tilt_readout.delay;
+    rp.step = ptu.delay_step;
+    rp.offset = ptu.delay_offset;
+    rp.initial_angles = initial_angles;
+    b.add<model::imperfections::AngleReadout>("readout_" + s, rp);
+    b.connect("ptu_" + s + ".angles", "readout_" + s + ".angles");
+  }
   // v_cam of eq. (14): the unit's mean rate between the exposures of the last two frames, as the
   // hardware boundary measures it (estimation/exposure_state.hpp, systems/runs/oike2007_run.cpp),
   // so that v_obj = v_Robj + v_cam is the target's rate over the very interval of eq. (15)'s
@@ -329,12 +430,20 @@ void add_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& c, int i,
   b.add<model::plants::FocusMechanism>("focus_" + s, c.focus);
 }
 
-void connect_oike_plants(model::DiagramBuilder& b, const OikeControllerPorts& ctl, int i) {
+std::string oike_angle_readout_port(const OikeSystemConfig& c, int i) {
+  const std::string s = i == 0 ? "left" : "right";
+  return (c.imperfections.pan_tilt_readout.enabled() ? "readout_" : "ptu_") + s + ".angles";
+}
+
+void connect_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& c, const OikeControllerPorts& ctl, int i) {
   const std::string s = i == 0 ? "left" : "right";
   const auto& p = ctl.cameras[static_cast<size_t>(i)];
-  for (const auto& to : p.angles) b.connect("ptu_" + s + ".angles", to);
+  // The controller reads the angles through the readout (if any): the tracker's epipolar line,
+  // the lost-target rule and v_cam (the exposure's angles) all see what the unit reports.
+  const std::string read = oike_angle_readout_port(c, i);
+  for (const auto& to : p.angles) b.connect(read, to);
   for (const auto& to : p.focal_length) b.connect("zoom_" + s + ".focal_length", to);
-  b.connect("ptu_" + s + ".angles", "exposure_angles_" + s + ".angle");
+  b.connect(read, "exposure_angles_" + s + ".angle");
   b.connect("ptu_" + s + ".rates", "exposure_angles_" + s + ".rate");
   b.connect("clock_" + s + ".y", "exposure_angles_" + s + ".now");
   b.connect("exposure_time_" + s + ".y", "exposure_angles_" + s + ".stamp");
@@ -363,21 +472,22 @@ OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene
     const Eigen::Vector2d q0 = model::optics::aim_at(c.centre(i), p0);
     out.initial_angles[static_cast<size_t>(i)] = {q0[0], q0[1]};
 
-    // The renderer draws through the very unit (camera model and kinematics) the tracker uses.
-    b.add<model::scene::CameraRenderBlock>("cam_" + s, renderer, tp.cameras[static_cast<size_t>(i)].unit,
-                                           fv_ptz_render_settings(c, i));
+    // The renderer draws through the true unit (camera model and kinematics): the tracker's
+    // model itself unless world.imperfections.calibration makes the two differ.
+    const auto world_unit = fv_ptz_world_head(c, i);
+    b.add<model::scene::CameraRenderBlock>("cam_" + s, renderer, world_unit, fv_ptz_render_settings(c, i));
 
     auto& init = tp.initialisation[static_cast<size_t>(i)];
     init.mode = estimation::kmeans::TrackerInitialisation::Mode::kBox;
     init.box_target_centres = c.box_target_centres;
-    init.box = oike_initial_box(c, scene, p0, i);
+    init.box = oike_initial_box(c, scene, p0, i, *world_unit);
 
     add_oike_plants(b, c, i, q0);
   }
   const OikeControllerPorts ctl = add_oike_controller(b, c, tp);
   for (int i = 0; i < 2; ++i) {
     const std::string s = side[i];
-    connect_oike_plants(b, ctl, i);
+    connect_oike_plants(b, c, ctl, i);
     b.connect("ptu_" + s + ".angles", "cam_" + s + ".angles");
     b.connect("ptu_" + s + ".rates", "cam_" + s + ".rates");
     b.connect("zoom_" + s + ".focal_length", "cam_" + s + ".focal_length");

@@ -26,6 +26,8 @@
 #include "model/config/yaml_config.hpp"
 #include "model/diagram.hpp"
 #include "model/diagram_builder.hpp"
+#include "model/imperfections/calibration_error.hpp"
+#include "model/imperfections/world_imperfections.hpp"
 #include "model/plants/focus_mechanism.hpp"
 #include "model/plants/ptu_velocity_unit.hpp"
 #include "model/plants/zoom_lens.hpp"
@@ -81,6 +83,14 @@ struct OikeSystemConfig {
   /// limits).
   controllers::TargetLossParams lost_target;
   model::SimulatorConfig simulator;
+  /// `world.imperfections:` (model/imperfections/world_imperfections.hpp; all off by default):
+  /// what the simulation boundary adds to the perfect world. The controller's blocks above keep
+  /// the model (nominal or `camera.calibration`); fv_ptz_world_head is the truth.
+  model::imperfections::WorldImperfections imperfections;
+
+  /// The sensor noise of run r of an experiment (`runs:`): camera i's noise stream is 2 r + i
+  /// (CameraRenderSettings::noise_stream). Not a config key; 0 for a single run.
+  int noise_run = 0;
 
   /// Optical centre of camera i (0 left, 1 right): (-b/2, 0, 0), (b/2, 0, 0); with a
   /// calibration the right one is (-b/2, 0, 0) + the calibrated left-to-right offset.
@@ -90,11 +100,26 @@ struct OikeSystemConfig {
   static OikeSystemConfig from_yaml(const model::config::ConfigNode& root);
 };
 
+/// A pendulum release as configured (scene.trajectory kind pendulum).
+struct PendulumRelease {
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  double length = 1.0, theta0 = 0.0;
+  Eigen::Vector3d swing_direction = Eigen::Vector3d::UnitX();
+  double duration = 1.0;  ///< the tabulated span [s]
+};
+
 /// The scene: one target on a trajectory in front of a textured background.
 struct OikeScene {
   std::shared_ptr<const model::scene::Scene> scene;
   std::shared_ptr<const model::scene::Trajectory> trajectory;
   model::scene::EllipsoidTarget target;
+  std::optional<PendulumRelease> pendulum;  ///< set for kind pendulum
+
+  /// Another release of the pendulum (the same background and target): released at theta0 +
+  /// `theta0_offset` [rad], `release_lead` [s] (>= 0) before frame 0, i.e. the frame clock's
+  /// phase against the release: the target at time t is the pendulum's state at t +
+  /// release_lead. @throws std::logic_error if the trajectory is not a pendulum.
+  [[nodiscard]] OikeScene released(double theta0_offset, double release_lead) const;
   /// Reads `scene:` (target: pattern, semi_axes [3], hsv [3]; trajectory: type pendulum with
   /// pivot [3], length, theta0, swing_direction [3] | type linear with start [3], velocity [3],
   /// bob_amplitude, bob_frequency; background: distance, width, height, texel, patches, seed).
@@ -109,6 +134,21 @@ struct OikeScene {
 /// Camera i's unit as the tracker, the pixel -> angle conversion and the ground truth see it:
 /// fv_ptz_head(config, i), its intrinsics holding at the zoom's initial focal length.
 [[nodiscard]] estimation::kmeans::StereoCameraGeometry fv_ptz_geometry(const OikeSystemConfig& config, int i);
+/// Camera i's unit as it really is (the world renders through it, the ground truth measures
+/// with it): fv_ptz_head(config, i) with world.imperfections.calibration's error of camera i
+/// (model/imperfections/calibration_error.hpp: optical centre offset, mount rotation, focal
+/// length and principal point), drawn from imperfections.seed. Without a calibration error it
+/// is fv_ptz_head(config, i) itself.
+[[nodiscard]] std::shared_ptr<const model::optics::CameraHead> fv_ptz_world_head(const OikeSystemConfig& config, int i);
+/// fv_ptz_head(config, i) with a given calibration error: the pan axis at centre(i) +
+/// error.centre, the camera's intrinsics error.true_intrinsics and mount error.true_rotation.
+[[nodiscard]] std::shared_ptr<const model::optics::CameraHead> fv_ptz_true_head(
+    const OikeSystemConfig& config, int i, const model::imperfections::CameraCalibrationError& error);
+/// fv_ptz_world_head as a PanTiltZoomCamera (the truth's fv_ptz_geometry).
+[[nodiscard]] estimation::kmeans::StereoCameraGeometry fv_ptz_world_geometry(const OikeSystemConfig& config, int i);
+/// The partner link's delay in frames: the freshest partner observation of frame j has arrived
+/// at frame k when t_j + delay <= t_k, so D = ceil(delay * frame_rate) (to 1e-9).
+[[nodiscard]] int partner_delay_frames(const OikeSystemConfig& config);
 /// Camera i's render settings (zoom/focus inputs, noise stream i).
 [[nodiscard]] model::scene::CameraRenderSettings fv_ptz_render_settings(const OikeSystemConfig& config, int i);
 
@@ -143,6 +183,11 @@ struct OikeControllerPorts {
 /// the projection through that camera), rounded to pixels.
 [[nodiscard]] cv::Rect oike_initial_box(const OikeSystemConfig& config, const OikeScene& scene,
                                         const Eigen::Vector3d& p0_W, int i);
+/// The same box in the image of `unit` (e.g. the world's true camera, where an operator draws
+/// it) when the unit is aimed by the controller's model at p0_W: about the pixel where p0_W
+/// projects through `unit` at those angles.
+[[nodiscard]] cv::Rect oike_initial_box(const OikeSystemConfig& config, const OikeScene& scene,
+                                        const Eigen::Vector3d& p0_W, int i, const model::optics::CameraHead& unit);
 
 /// Adds Oike et al.'s discrete controller to `b` and wires it: "tracker" (StereoTrackerBlock
 /// with `tracker`, Sec. 3-4), per camera s = left/right "angle_s" (pixel -> angle,
@@ -159,17 +204,22 @@ struct OikeControllerPorts {
                                                       std::shared_ptr<const model::Block> tracker_block = nullptr);
 
 /// The simulation boundary's plants of camera i (0 left, 1 right) without its renderer: the PTU
-/// unit "ptu_<side>" (+ "ptu_<side>_delay", starting at `initial_angles` [rad]), "zoom_<side>"
-/// and "focus_<side>", and the unit's mean rate between exposures, eq. (14)'s v_cam
+/// unit "ptu_<side>" (+ "ptu_<side>_delay", starting at `initial_angles` [rad]; with
+/// world.imperfections.command_link a JitteredCommandDelay in its place), with
+/// world.imperfections.pan_tilt_readout "readout_<side>" (the angles the controller reads,
+/// model/imperfections/angle_readout.hpp), "zoom_<side>" and "focus_<side>", and the unit's mean rate between exposures, eq. (14)'s v_cam
 /// ("exposure_rate_<side>" fed by "exposure_angles_<side>", "clock_<side>" and
 /// "exposure_time_<side>" = t_k - exposure / 2, as the hardware boundary measures it,
 /// estimation/exposure_state.hpp). build_oike_diagram adds the render blocks around them; `saccade verify`
 /// a geometric measurement (oike_verification.hpp).
 void add_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& config, int i,
                      const Eigen::Vector2d& initial_angles);
-/// Wires camera i's plants (add_oike_plants) to the controller's ports `ctl`: PTU angles and
+/// The port the controller reads camera i's angles from: "readout_<side>.angles" with a
+/// pan_tilt_readout imperfection, else "ptu_<side>.angles".
+[[nodiscard]] std::string oike_angle_readout_port(const OikeSystemConfig& config, int i);
+/// Wires camera i's plants (add_oike_plants) to the controller's ports `ctl`: PTU angles (as read) and
 /// the mean rate between exposures to the controller, its rate, zoom and focus commands to the plants.
-void connect_oike_plants(model::DiagramBuilder& b, const OikeControllerPorts& ctl, int i);
+void connect_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& config, const OikeControllerPorts& ctl, int i);
 
 /// The assembled diagram for one run.
 struct OikeDiagram {

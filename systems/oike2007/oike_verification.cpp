@@ -268,7 +268,7 @@ class OikeVerification final : public v::VerifySystem {
         std::make_shared<const GeometricStereoMeasurement>(tp.cameras, tp.period, tp.offset, system.camera.exposure));
     for (int i = 0; i < 2; ++i) {
       const std::string s = i == 0 ? "left" : "right";
-      connect_oike_plants(b, ctl, i);
+      connect_oike_plants(b, system, ctl, i);
       b.connect("ptu_" + s + ".rates", "tracker.rates_" + s);
     }
     b.connect("target.y", "tracker.target");

@@ -76,7 +76,8 @@ std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigN
       lens = std::make_shared<hw::sim::MappedLens>(it->second, truth);
     }
     p.zoom_focus_inputs = lens != nullptr;  // without a lens: fixed zoom and focus (see the header)
-    cameras.push_back({wc.name, oike2007::fv_ptz_head(c, i), p, platform_of(wc, platforms), lens});
+    // The world renders through the true unit (world.imperfections.calibration of the paper config).
+    cameras.push_back({wc.name, oike2007::fv_ptz_world_head(c, i), p, platform_of(wc, platforms), lens});
   }
   return std::make_shared<hw::sim::SimulatedWorld>(renderer, std::move(cameras), epoch);
 }

@@ -111,6 +111,40 @@ TEST(StereoTrackerBlock, Method2PutsTheConstrainedCentreOnTheEpipolarLine) {
   EXPECT_NEAR(r1.states[1].ellipse.centre.y() - r1.states[0].ellipse.centre.y(), 6.0, 0.5);
 }
 
+// The two computers (partner_delay_frames 1): each camera is constrained by the partner's
+// observation of the previous frame, not the partner's centre now. The left frame's disc is on
+// row 60 and the right's on row 66 as above, but the left computer last sent row 50 with R = 1
+// (above any R of eq. 10, a mean of r(u) < 1), and the right computer last sent R = 0. So the
+// right computer constrains itself (Method 2, w = 1) onto the stale line, row 50 (parallel
+// cameras: the line is the row), and the left computer, seeing R_r = 0, does not constrain
+// itself. Without a partner observation (the first frames), nothing is constrained.
+TEST(StereoTrackerBlock, TwoComputersConstrainWithThePartnersStaleObservation) {
+  std::array<cv::Mat, 2> frames;
+  for (int i = 0; i < 2; ++i) frames[static_cast<size_t>(i)] = cv::Mat(120, 160, CV_8UC3, cv::Scalar(200, 160, 60));
+  cv::circle(frames[0], cv::Point(80, 60), 12, cv::Scalar(20, 20, 230), cv::FILLED);
+  cv::circle(frames[1], cv::Point(80, 66), 12, cv::Scalar(20, 20, 230), cv::FILLED);
+  auto p = pair_params(CouplingMethod::kFullConstraint);
+  p.partner_delay_frames = 1;
+  const StereoTrackerBlock b(p);
+  EXPECT_EQ(b.num_discrete_states(), 1 + 2 * KMeansTrackerState::kPackedSize + 2 * PartnerObservation::kPackedSize);
+  const std::array<Eigen::Vector2d, 2> angles = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<PartnerObservation, 2> stale;
+  stale[0] = {true, Eigen::Vector2d(80, 50), Eigen::Vector2d::Zero(), 0.01, 1.0};
+  stale[1] = {true, Eigen::Vector2d(80, 66), Eigen::Vector2d::Zero(), 0.01, 0.0};
+  const auto r = b.process(false, {}, frames, angles, {0.01, 0.01}, stale);
+  EXPECT_NEAR(r.states[1].ellipse.centre.y(), 50.0, 1e-9);
+  EXPECT_NEAR(r.states[0].ellipse.centre.y(), 60.0, 0.5);
+  EXPECT_EQ(r.decision.constrained, StereoCamera::kRight);
+  EXPECT_EQ(r.decision.weight, 1.0);
+  // What this frame sends: the final centres.
+  EXPECT_TRUE(r.observed[1].valid);
+  EXPECT_NEAR(r.observed[1].centre.y(), 50.0, 1e-9);
+
+  const auto none = b.process(false, {}, frames, angles, {0.01, 0.01});
+  EXPECT_EQ(none.decision.weight, 0.0);
+  EXPECT_NEAR(none.states[1].ellipse.centre.y() - none.states[0].ellipse.centre.y(), 6.0, 0.5);
+}
+
 TEST(StereoTrackerBlock, PortsAndBadParameters) {
   const StereoTrackerBlock b(pair_params(CouplingMethod::kRelativeReliability));
   EXPECT_EQ(b.num_inputs(), 6);
