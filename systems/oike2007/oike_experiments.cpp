@@ -14,12 +14,15 @@
 #include <optional>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "model/optics/epipolar_geometry.hpp"
 #include "model/io/gnuplot.hpp"
 #include "model/simulator.hpp"
 #include "systems/progress.hpp"
 #include "systems/summary.hpp"
+#include "verification/monte_carlo.hpp"
 
 namespace saccade::systems::oike2007 {
 
@@ -342,13 +345,112 @@ class PendulumExperiment final : public Experiment {
 
   void run(const std::filesystem::path& out) const override {
     if (sweep_) {
-      run_sweep(out);
+      SimulationTimer clock;
+      std::vector<nlohmann::json> units;
+      for (int u = 0; u < unit_count(); ++u) units.push_back(run_unit(u, clock));
+      write_sweep(units, clock, out);
     } else {
       run_single(out);
     }
   }
 
+  // Sharding (`saccade simulate --shard k/N`, `--merge`): the units are the independent runs,
+  // u = (point p, method index i, run r) = (p M + i) R + r for P sweep points (1 without a
+  // sweep), M methods and R runs; shard k of N runs units [floor(k U / N), floor((k + 1) U / N)).
+  [[nodiscard]] bool supports_shards() const override { return true; }
+
+  void run_shard(const std::filesystem::path& out, int index, int count) const override {
+    const auto [begin, end] = verification::shard_range(unit_count(), verification::Shard{index, count});
+    SimulationTimer clock;
+    nlohmann::json doc = {{"experiment", "oike2007_pendulum"}, {"units", unit_count()}, {"shard", {index, count}}};
+    doc["figures"] = nlohmann::json::object();
+    for (int u = begin; u < end; ++u) doc["figures"][std::to_string(u)] = run_unit(u, clock);
+    doc["wall_time_s"] = clock.wall_time_s();
+    doc["simulated_time_s"] = clock.simulated_time_s();
+    write_file_atomically(out / "shard.json", doc.dump(1));
+    fmt::print("shard {}/{}: units {}..{} of {} (merge with `saccade simulate CONFIG --merge DIR...`)\n", index, count, begin,
+               end - 1, unit_count());
+  }
+
+  void merge_shards(const std::vector<nlohmann::json>& shards, const std::filesystem::path& out) const override {
+    std::vector<nlohmann::json> units(static_cast<size_t>(unit_count()));
+    std::vector<char> seen(units.size(), 0);
+    SimulationTimer clock;
+    for (const auto& doc : shards) {
+      if (doc.value("experiment", "") != "oike2007_pendulum" || doc.value("units", -1) != unit_count()) {
+        throw std::runtime_error(fmt::format("merge: a shard is not of this config's study ({} units)", unit_count()));
+      }
+      for (const auto& [key, value] : doc.at("figures").items()) {
+        const int u = std::stoi(key);
+        if (u < 0 || u >= unit_count() || seen[static_cast<size_t>(u)]) {
+          throw std::runtime_error(fmt::format("merge: unit {} is out of range or in two shards", u));
+        }
+        seen[static_cast<size_t>(u)] = 1;
+        units[static_cast<size_t>(u)] = value;
+      }
+      clock.add(doc.value("wall_time_s", 0.0), doc.value("simulated_time_s", 0.0));
+    }
+    for (size_t u = 0; u < seen.size(); ++u) {
+      if (!seen[u]) throw std::runtime_error(fmt::format("merge: unit {} of {} is in no shard", u, unit_count()));
+    }
+    if (sweep_) {
+      write_sweep(units, clock, out);
+    } else {
+      Summary summary;
+      summary.title = "Oike et al. 2007, Sec. 6.1: comparative pendulum experiment (merged shards: figures only)";
+      add_single_figures(summary, units);
+      record_real_time_factor(summary, clock);
+      summary.notes.push_back(kSingleNote);
+      write_summary(summary, out);
+    }
+  }
+
  private:
+  [[nodiscard]] int point_count() const { return sweep_ ? static_cast<int>(points_.size()) : 1; }
+  [[nodiscard]] int unit_count() const { return point_count() * static_cast<int>(methods_.size()) * runs_; }
+  [[nodiscard]] int unit(int point, size_t method, int run) const {
+    return (point * static_cast<int>(methods_.size()) + static_cast<int>(method)) * runs_ + run;
+  }
+  /// The figures of unit u (run_figures).
+  [[nodiscard]] nlohmann::json run_unit(int u, SimulationTimer& clock) const {
+    const int r = u % runs_;
+    const size_t i = static_cast<size_t>((u / runs_) % static_cast<int>(methods_.size()));
+    const int point = u / runs_ / static_cast<int>(methods_.size());
+    const PendulumPoint& base = sweep_ ? points_[static_cast<size_t>(point)] : base_;
+    const PendulumPoint p = run_point(base, r);
+    const int m = static_cast<int>(methods_[i]);
+    if (sweep_) fmt::print("sweep {} = {}: method {}, run {} of {}\n", sweep_->name, sweep_->values[static_cast<size_t>(point)], m, r + 1, runs_);
+    const auto run = clock.time(p.config.frames / p.config.frame_rate, [&] { return run_oike_system(p.config, p.scene, methods_[i], {}); });
+    return run_figures(p.config, run);
+  }
+
+  /// The summary's figures of the study without a sweep from its units' figures.
+  void add_single_figures(Summary& summary, const std::vector<nlohmann::json>& units) const {
+    for (size_t i = 0; i < methods_.size(); ++i) {
+      const std::string key = fmt::format("method{}", static_cast<int>(methods_[i]));
+      std::vector<nlohmann::json> per_run;
+      for (int r = 0; r < runs_; ++r) per_run.push_back(units[static_cast<size_t>(unit(0, i, r))]);
+      const nlohmann::json figures = aggregate_runs(per_run);
+      for (const char* name : {"table1", "table1_target_lines", "table1_truth", "table2", "central_third_fraction", "mean_weight"}) {
+        summary.figures[name][key] = figures[name];
+      }
+      if (runs_ > 1) {
+        for (const auto& f : per_run) summary.figures["table1_runs"][key].push_back(f["table1"]["avg_deg"]);
+      }
+    }
+    if (runs_ > 1) summary.figures["runs"] = runs_;
+  }
+
+  static constexpr const char* kSingleNote =
+      "table1: |angle| between the normals of the planes through the baseline and each camera's optical axis "
+      "(average and standard deviation over the frames, degrees), measured as the paper did, by the system itself: its "
+      "camera model at the angles it read; table1_truth: the same through the true cameras at the true angles (equal "
+      "without world.imperfections); table1_target_lines: the system's measure with the visual lines through the "
+      "tracked target centres. table2: |s_t - s_(t-1)| per axis, both cameras pooled. With runs: N every figure is "
+      "the mean over the runs and avg_deg_ci95 its 95 % Student-t interval (log.csv and Fig. 10: every run / run 0). "
+      "Paper: Table 1 0.84/0.28, 1.06/0.71, 0.33/0.20; Table 2 1:h 3.8/2.7, 3:h 3.7/2.5, 1:v 3.5/2.2, 3:v 3.8/2.9. "
+      "See docs/oike2007.md and docs/imperfections.md.";
+
   /// Run r's system and scene: the release drawn for r and sensor noise streams 2 r, 2 r + 1.
   [[nodiscard]] PendulumPoint run_point(const PendulumPoint& p, int r) const {
     PendulumPoint q = p;
@@ -372,9 +474,10 @@ class PendulumExperiment final : public Experiment {
     const double simulated = base_.config.frames / base_.config.frame_rate;
     std::optional<view::SimulationView> live;
     if (const auto v = live_view()) live.emplace(*v, "Oike et al. 2007, Sec. 6.1: pendulum, methods in turn (saccade simulate)");
-    for (const auto method : methods_) {
+    std::vector<nlohmann::json> units(static_cast<size_t>(unit_count()));
+    for (size_t i = 0; i < methods_.size(); ++i) {
+      const CouplingMethod method = methods_[i];
       const int m = static_cast<int>(method);
-      std::vector<nlohmann::json> per_run;
       for (int run = 0; run < runs_; ++run) {
         const PendulumPoint p = run_point(base_, run);
         const std::vector<int> keep = run == 0 ? strip_ : std::vector<int>{};
@@ -386,62 +489,39 @@ class PendulumExperiment final : public Experiment {
                              kDeg * r.s[k][1][0], kDeg * r.s[k][1][1], r.reliability[k][0], r.reliability[k][1],
                              r.weight[k], r.constrained[k], err.truth_deg[k], run);
         }
-        per_run.push_back(run_figures(p.config, r));
+        units[static_cast<size_t>(unit(0, i, run))] = run_figures(p.config, r);
         if (run == 0) {
           panel.series.push_back({frame_axis(err.axes_deg.size()), err.axes_deg, fmt::format("Method {}", m), "lines"});
           write_strips(p.config, r, strip_, out / fmt::format("strips_method{}.png", m), true);
           summary.plots.push_back(fmt::format("strips_method{}.png", m));
         }
       }
-      const std::string key = fmt::format("method{}", m);
-      const nlohmann::json figures = aggregate_runs(per_run);
-      for (const char* name : {"table1", "table1_target_lines", "table1_truth", "table2", "central_third_fraction", "mean_weight"}) {
-        summary.figures[name][key] = figures[name];
-      }
-      if (runs_ > 1) {
-        for (const auto& f : per_run) summary.figures["table1_runs"][key].push_back(f["table1"]["avg_deg"]);
-      }
     }
-    if (runs_ > 1) summary.figures["runs"] = runs_;
+    add_single_figures(summary, units);
     record_real_time_factor(summary, clock);
     write_file_atomically(out / "log.csv", csv);
     fig10.panels.push_back(panel);
     add_plot(summary, fig10, out, "fig10_error.png");
-    summary.notes.push_back(
-        "table1: |angle| between the normals of the planes through the baseline and each camera's optical axis "
-        "(average and standard deviation over the frames, degrees), measured as the paper did, by the system itself: its "
-        "camera model at the angles it read; table1_truth: the same through the true cameras at the true angles (equal "
-        "without world.imperfections); table1_target_lines: the system's measure with the visual lines through the "
-        "tracked target centres. table2: |s_t - s_(t-1)| per axis, both cameras pooled. With runs: N every figure is "
-        "the mean over the runs and avg_deg_ci95 its 95 % Student-t interval (log.csv and Fig. 10: every run / run 0). "
-        "Paper: Table 1 0.84/0.28, 1.06/0.71, 0.33/0.20; Table 2 1:h 3.8/2.7, 3:h 3.7/2.5, 1:v 3.5/2.2, 3:v 3.8/2.9. "
-        "See docs/oike2007.md and docs/imperfections.md.");
+    summary.notes.push_back(kSingleNote);
     write_summary(summary, out);
   }
 
-  void run_sweep(const std::filesystem::path& out) const {
+  /// The sweep's outputs from its units' figures.
+  void write_sweep(const std::vector<nlohmann::json>& units, const SimulationTimer& clock, const std::filesystem::path& out) const {
     Summary summary;
     summary.title = fmt::format("Oike et al. 2007, Sec. 6.1: Table 1 against {} ({})", sweep_->name, sweep_->key);
-    SimulationTimer clock;
     std::string csv = "value,method,avg_deg,dev_deg,avg_deg_ci95_lo,avg_deg_ci95_hi,truth_avg_deg,truth_dev_deg,"
                       "truth_avg_deg_ci95_lo,truth_avg_deg_ci95_hi,runs\n";
-    // [measure][method] -> averages per value
+    // method -> Table 1 average per value (the system's measure, the truth's)
     std::map<int, std::vector<double>> avg, truth;
     for (size_t v = 0; v < points_.size(); ++v) {
-      const PendulumPoint& point = points_[v];
-      const double simulated = point.config.frames / point.config.frame_rate;
-      for (const auto method : methods_) {
-        const int m = static_cast<int>(method);
+      for (size_t i = 0; i < methods_.size(); ++i) {
+        const int m = static_cast<int>(methods_[i]);
         std::vector<nlohmann::json> per_run;
-        for (int run = 0; run < runs_; ++run) {
-          fmt::print("sweep {} = {}: method {}, run {} of {}\n", sweep_->name, sweep_->values[v], m, run + 1, runs_);
-          const PendulumPoint p = run_point(point, run);
-          const auto r = clock.time(simulated, [&] { return run_oike_system(p.config, p.scene, method, {}); });
-          per_run.push_back(run_figures(p.config, r));
-        }
+        for (int r = 0; r < runs_; ++r) per_run.push_back(units[static_cast<size_t>(unit(static_cast<int>(v), i, r))]);
         const nlohmann::json f = aggregate_runs(per_run);
-        const auto ci = [](const nlohmann::json& t, int i) {
-          return t.contains("avg_deg_ci95") ? fmt::format("{:.6g}", t["avg_deg_ci95"][i].get<double>()) : std::string();
+        const auto ci = [](const nlohmann::json& t, int k) {
+          return t.contains("avg_deg_ci95") ? fmt::format("{:.6g}", t["avg_deg_ci95"][k].get<double>()) : std::string();
         };
         const auto& t1 = f["table1"];
         const auto& tt = f["table1_truth"];
@@ -453,6 +533,7 @@ class PendulumExperiment final : public Experiment {
         const std::string key = fmt::format("method{}", m);
         summary.figures["sweep"]["table1"][key].push_back(t1);
         summary.figures["sweep"]["table1_truth"][key].push_back(tt);
+        summary.figures["sweep"]["table2"][key].push_back(f["table2"]);
       }
     }
     summary.figures["sweep"]["name"] = sweep_->name;
