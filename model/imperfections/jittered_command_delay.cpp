@@ -7,16 +7,9 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace saccade::model::imperfections {
+#include "model/splitmix64.hpp"
 
-namespace {
-std::uint64_t splitmix64(std::uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-}  // namespace
+namespace saccade::model::imperfections {
 
 JitteredCommandDelay::JitteredCommandDelay(const JitteredCommandDelayParams& p) : params_(p) {
   if (!(std::isfinite(p.step) && p.step > 0.0)) throw std::invalid_argument("JitteredCommandDelay: step must be > 0");

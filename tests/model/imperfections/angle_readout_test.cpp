@@ -4,24 +4,13 @@
 
 #include <gtest/gtest.h>
 
-#include <span>
+#include "tests/model/imperfections/sampled_block_support.hpp"
 
 namespace saccade::model::imperfections {
 namespace {
 
 Eigen::Vector2d step_block(const AngleReadout& b, BlockState& x, double t, const Eigen::Vector2d& a) {
-  PortValue in;
-  in.vector = a;
-  const PortValue* ptr[1] = {&in};
-  InputPorts u(std::span<const PortValue* const>(ptr, 1));
-  PortValue out;
-  out.vector = Eigen::VectorXd::Zero(2);
-  OutputPorts y(std::span<PortValue>(&out, 1));
-  b.output(t, x, u, y);
-  Eigen::VectorXd next = x.xd;
-  b.update(t, x, u, next);
-  x.xd = next;
-  return out.vector;
+  return output_then_update(b, x, t, a);
 }
 
 // q = 0.004 rad: 0.0059 -> 0.004, 0.0061 -> 0.008, -0.0101 -> -0.012 (round to the nearest step).

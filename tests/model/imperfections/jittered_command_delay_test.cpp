@@ -4,25 +4,15 @@
 
 #include <gtest/gtest.h>
 
-#include <span>
+#include "tests/model/imperfections/sampled_block_support.hpp"
 
 namespace saccade::model::imperfections {
 namespace {
 
 double step_block(const JitteredCommandDelay& b, BlockState& x, double t, double u_now) {
-  PortValue in;
-  in.vector = Eigen::Vector2d(u_now, -u_now);
-  const PortValue* ptr[1] = {&in};
-  InputPorts u(std::span<const PortValue* const>(ptr, 1));
-  PortValue out;
-  out.vector = Eigen::VectorXd::Zero(2);
-  OutputPorts y(std::span<PortValue>(&out, 1));
-  b.output(t, x, u, y);
-  EXPECT_EQ(out.vector[1], -out.vector[0]);
-  Eigen::VectorXd next = x.xd;
-  b.update(t, x, u, next);
-  x.xd = next;
-  return out.vector[0];
+  const Eigen::VectorXd y = output_then_update(b, x, t, Eigen::Vector2d(u_now, -u_now));
+  EXPECT_EQ(y[1], -y[0]);
+  return y[0];
 }
 
 // h = 0.01 s, commands every 0.05 s (5 slots): command c holds the value c + 1 from step 5 c.
