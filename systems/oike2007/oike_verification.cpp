@@ -76,6 +76,13 @@ class OikeVerification final : public v::VerifySystem {
         point.system_file = default_file;
         point.system = default_system;
       }
+      if (point.system.imperfections.any()) {
+        // A quantiser, a per-command latency and a stale partner have no linearisation; the
+        // geometric measurement has no calibration error. verify checks the nominal loop.
+        (op.has("system_config") ? op : root)
+            .fail("system_config", point.system_file + ": world.imperfections cannot be verified (verify linearises the "
+                                   "nominal system; docs/imperfections.md)");
+      }
       if (pid) override_gains(*pid, point.system);
       const auto p = op.get_numbers("target_position_m", 3);
       point.target = Eigen::Vector3d(p[0], p[1], p[2]);

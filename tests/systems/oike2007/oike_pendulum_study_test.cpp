@@ -11,6 +11,7 @@
 
 #include "systems/experiment.hpp"
 #include "systems/oike2007/oike_pendulum_study.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace saccade::systems::oike2007 {
 namespace {
@@ -71,7 +72,7 @@ std::string tiny_study(const std::string& sweep_key) {
 }
 
 std::filesystem::path write_config(const std::string& text, const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "saccade_pendulum_study_test";
+  const auto dir = test_support::scratch_root() / "pendulum_study_test";
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;

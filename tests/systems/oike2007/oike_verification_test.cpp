@@ -183,6 +183,11 @@ TEST(OikeVerification, BadConfigsNameFileAndKey) {
   EXPECT_THAT(error_of(verify_config(system) + "loop_break: ptu_left.nothing\n"), HasSubstr(bad + ": loop_break"));
   EXPECT_THAT(error_of(replaced(verify_config(system), "duration_s: 2.0", "duration_s: 0.1")),
               HasSubstr(bad + ": step_comparison.duration_s: must exceed ten frames"));
+  // The imperfect world has no linearisation (docs/imperfections.md).
+  EXPECT_THAT(error_of(verify_config(source_file("configs/oike2007/pendulum_realistic.yaml"))),
+              HasSubstr(bad + ": system_config: "));
+  EXPECT_THAT(error_of(verify_config(source_file("configs/oike2007/pendulum_realistic.yaml"))),
+              HasSubstr("world.imperfections cannot be verified"));
 }
 
 }  // namespace
