@@ -474,7 +474,8 @@ OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene
 
     // The renderer draws through the true unit (camera model and kinematics): the tracker's
     // model itself unless world.imperfections.calibration makes the two differ.
-    const auto world_unit = fv_ptz_world_head(c, i);
+    const auto world_unit =
+        c.imperfections.calibration.enabled() ? fv_ptz_world_head(c, i) : tp.cameras[static_cast<size_t>(i)].unit;
     b.add<model::scene::CameraRenderBlock>("cam_" + s, renderer, world_unit, fv_ptz_render_settings(c, i));
 
     auto& init = tp.initialisation[static_cast<size_t>(i)];
