@@ -32,6 +32,17 @@ TargetLossParams velocity_params() {
   return p;
 }
 
+/// Position commands, one `valid` input, LOST after one bad sample (the velocity case's limits).
+TargetLossParams position_params() {
+  TargetLossParams p = velocity_params();
+  p.command = TargetLossParams::Command::kPosition;
+  p.status_size = 0;
+  p.reliability_size = 0;
+  p.valid_size = 1;
+  p.lost_cycles = 1;
+  return p;
+}
+
 /// Steps the block by hand: output() then update() at t_k = k T with the given inputs.
 class Stepper {
  public:
@@ -191,13 +202,7 @@ TEST(TargetLossGate, SearchSweepsAboutWhereTheTargetWasLostInsideTheLimits) {
 }
 
 TEST(TargetLossGate, PositionCommandComesToRestFromItsRate) {
-  TargetLossParams p = velocity_params();
-  p.command = TargetLossParams::Command::kPosition;
-  p.status_size = 0;
-  p.reliability_size = 0;
-  p.valid_size = 1;
-  p.lost_cycles = 1;
-  const TargetLossGate g(p);
+  const TargetLossGate g(position_params());
   Stepper s(g);
   s.set("valid", {1.0});
   // Tracking a reference moving at 0.5 rad/s: 0.00, 0.05, 0.10.
@@ -221,13 +226,7 @@ TEST(TargetLossGate, PositionCommandComesToRestFromItsRate) {
 // After skipped periods the rate is the change over the time that passed, and the ramp and the
 // reference's advance use that time too: nothing assumes the samples that never ran.
 TEST(TargetLossGate, SkippedPeriodsCountInTheRateTheRampAndThePositionStep) {
-  TargetLossParams p = velocity_params();
-  p.command = TargetLossParams::Command::kPosition;
-  p.status_size = 0;
-  p.reliability_size = 0;
-  p.valid_size = 1;
-  p.lost_cycles = 1;
-  const TargetLossGate g(p);
+  const TargetLossGate g(position_params());
   Stepper s(g);
   s.set("valid", {1.0});
   // A reference moving at 0.5 rad/s: 0.00, 0.05, 0.10 at k = 0, 1, 2; k = 3, 4 skipped; 0.25 at k = 5.

@@ -35,14 +35,22 @@ class CountingView final : public hw::CycleObserver {
   long counted_ = -1;
 };
 
-TEST(LoopViewObserver, PublishingEveryCycleDoesNotAllocate) {
+/// A configured test loop on a fake clock, a fake view source and options for a view on any port.
+struct ViewRig {
   hw::FakeClock clock;
-  testing::TestLoop t(clock);
+  testing::TestLoop t{clock};
   testing::FakeViewSource source;
   LiveViewOptions options;
-  options.port = 0;
-  t.loop.configure();
-  source.set_value_port(t.loop.diagram().output_locator("p.voltage"));
+  ViewRig() {
+    options.port = 0;
+    t.loop.configure();
+    source.set_value_port(t.loop.diagram().output_locator("p.voltage"));
+  }
+};
+
+TEST(LoopViewObserver, PublishingEveryCycleDoesNotAllocate) {
+  ViewRig rig;
+  auto& [clock, t, source, options] = rig;
   LoopViewObserver view(options, "allocation test", t.loop.devices(), t.loop.period(), source, nullptr);
   CountingView counting(view, 499);
   t.loop.set_observer(&counting);
@@ -60,13 +68,8 @@ TEST(LoopViewObserver, PublishingEveryCycleDoesNotAllocate) {
 // (seen under ASan, where the test above skips right after starting its view). A hang here
 // is ended by ctest's timeout.
 TEST(LoopViewObserver, AViewStoppedRightAfterItStartsReturns) {
-  hw::FakeClock clock;
-  testing::TestLoop t(clock);
-  testing::FakeViewSource source;
-  LiveViewOptions options;
-  options.port = 0;
-  t.loop.configure();
-  source.set_value_port(t.loop.diagram().output_locator("p.voltage"));
+  ViewRig rig;
+  auto& [clock, t, source, options] = rig;
   int stopped = 0;
   for (int i = 0; i < 20; ++i) {
     { LoopViewObserver view(options, "stop test", t.loop.devices(), t.loop.period(), source, nullptr); }
