@@ -6,16 +6,9 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace saccade::model::scene {
+#include "model/splitmix64.hpp"
 
-namespace {
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-}  // namespace
+namespace saccade::model::scene {
 
 CameraRenderBlock::CameraRenderBlock(std::shared_ptr<const SceneRenderer> renderer,
                                      std::shared_ptr<const optics::CameraHead> head, CameraRenderSettings settings)

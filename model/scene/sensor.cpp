@@ -16,6 +16,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "model/splitmix64.hpp"
+
 namespace saccade::model::scene {
 
 SensorOutput sensor_output_from_string(const std::string& name) {
@@ -64,13 +66,6 @@ const std::array<float, 65536>& normal_quantiles() {
     return t;
   }();
   return table;
-}
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
 }
 
 // DN of a normalised value v in [0, 1] under gamma 1/gamma: a 65536-entry table.
