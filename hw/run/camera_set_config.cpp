@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "hw/camera/camera_uri.hpp"
+#include "hw/sim/sim_frame_source.hpp"
 
 namespace saccade::hw {
 
@@ -64,6 +65,24 @@ nlohmann::json camera_set_figures(const camera::FrameSet& set) {
   return {{"reads", set.cycles()},
           {"reads_with_stale_frames", set.stale_cycles()},
           {"worst_skew_s", to_seconds(set.worst_skew())}};
+}
+
+nlohmann::json sim_render_figures(const camera::CameraSetDevice& cameras) {
+  std::uint64_t frames = 0;
+  double cpu_s = 0.0, due_per_s = 0.0;
+  for (int i = 0; i < cameras.size(); ++i) {
+    const auto* sim = dynamic_cast<const sim::SimFrameSource*>(&cameras.source(i));
+    if (!sim) return nullptr;
+    frames += sim->frames_rendered();
+    cpu_s += sim->render_cpu_seconds();
+    due_per_s += 1.0 / to_seconds(sim->due_time(1) - sim->due_time(0));
+  }
+  const double per_frame = frames > 0 ? cpu_s / static_cast<double>(frames) : 0.0;
+  return {{"frames", frames},
+          {"cpu_s", cpu_s},
+          {"cpu_s_per_frame", per_frame},
+          {"frames_due_per_s", due_per_s},
+          {"cores_for_every_frame", per_frame * due_per_s}};
 }
 
 }  // namespace saccade::hw

@@ -38,5 +38,10 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
 [[nodiscard]] nlohmann::json camera_uri_figures(const CameraSetConfig& config);
 /// summary.json's `camera_set`: reads, reads with a stale frame, the worst skew [s].
 [[nodiscard]] nlohmann::json camera_set_figures(const camera::FrameSet& set);
+/// summary.json's `rendering`, for a set of `sim:` cameras (null if any camera is real): frames
+/// rendered, the render threads' CPU time [s], CPU seconds per frame, the frames the cameras are
+/// due per second, and `cores_for_every_frame` = CPU per frame x frames due per second, the cores
+/// the rendering alone needs so that no frame is late (issue 12 item 5).
+[[nodiscard]] nlohmann::json sim_render_figures(const camera::CameraSetDevice& cameras);
 
 }  // namespace saccade::hw

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -61,6 +62,7 @@ std::uint64_t SimFrameSource::newest_due(Nanoseconds t) const {
 Status SimFrameSource::on_activate() {
   t0_ = clock_.now();
   rendered_ = 0;
+  render_cpu_ns_ = 0;
   last_sequence_ = -1;
   failed_ = false;
   frames_.discard_unread();  // the thread is parked: a frame of the last activation goes
@@ -101,6 +103,15 @@ void SimFrameSource::worker() {
   }
 }
 
+namespace {
+/// The calling thread's CPU time, ns (CLOCK_THREAD_CPUTIME_ID: a vDSO call, no allocation).
+std::int64_t thread_cpu_ns() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
 void SimFrameSource::render_loop() {
   // The block's inputs: angles and rates at the render instant. Allocated once per activation,
   // before the first frame.
@@ -132,7 +143,9 @@ void SimFrameSource::render_loop() {
       camera::Frame& f = frames_.back();
       output.frame = f.image;  // render into the slot (same size and type: no reallocation)
       model::OutputPorts y(std::span<model::PortValue>(&output, 1));
+      const std::int64_t cpu_before = thread_cpu_ns();
       block_->output(world_->scene_time(t_n), x, u, y);
+      render_cpu_ns_.fetch_add(thread_cpu_ns() - cpu_before, std::memory_order_relaxed);
       if (output.frame.data != f.image.data) output.frame.copyTo(f.image);
       f.time = t_n;
       f.device_time = t_n - t0_;

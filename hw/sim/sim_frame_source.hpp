@@ -63,6 +63,9 @@ class SimFrameSource final : public camera::FrameSource, public LockstepParticip
   [[nodiscard]] std::uint64_t newest_due(Nanoseconds t) const;
   /// Frames rendered since activate() (any thread; for tests and diagnostics).
   [[nodiscard]] std::uint64_t frames_rendered() const { return rendered_.load(); }
+  /// CPU time the render thread spent rendering those frames, s (its thread CPU clock around
+  /// each render; any thread). What rendering costs, whatever else the machine runs.
+  [[nodiscard]] double render_cpu_seconds() const { return 1e-9 * static_cast<double>(render_cpu_ns_.load()); }
   /// Sequence number of the last frame rendered, or -1 (any thread).
   [[nodiscard]] long long last_sequence() const { return last_sequence_.load(); }
   /// The render thread's id (default-constructed before the first activate(); for tests).
@@ -101,6 +104,7 @@ class SimFrameSource final : public camera::FrameSource, public LockstepParticip
   std::atomic<bool> running_{false};
   std::atomic<bool> failed_{false};
   std::atomic<std::uint64_t> rendered_{0};
+  std::atomic<std::int64_t> render_cpu_ns_{0};
   std::atomic<long long> last_sequence_{-1};
   std::thread thread_;
   std::mutex control_mutex_;             // guards generation_, parked_, exit_

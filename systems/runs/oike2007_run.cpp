@@ -459,6 +459,7 @@ class Oike2007Run final : public LoopRun {
                                       {"state_at_end", previous_lost != 0.0 ? "LOST" : "tracking"}};
     summary.figures["run_log_records"] = supervised.run_log_records();
     summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set());
+    if (auto rendering = hw::sim_render_figures(*cams); !rendering.is_null()) summary.figures["rendering"] = std::move(rendering);
     summary.figures["supervisor"] = supervised.supervisor_figures();
     summary.figures["links"] = hw::link_figures(devices);
     if (world) {

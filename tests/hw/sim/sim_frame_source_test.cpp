@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -131,6 +132,12 @@ TEST(SimFrameSource, NewestFrameOnlyStampedAtItsDueTime) {
   EXPECT_EQ(f.time, Nanoseconds{5'030'000'000});
   EXPECT_EQ(f.device_time, Nanoseconds{30'000'000});
   EXPECT_EQ(src.frames_rendered(), 2u);
+  // Rendering the two frames cost the render thread CPU time, and no more than the whole
+  // process has used (its thread CPU clock, summary.json's rendering.cpu_s).
+  timespec process{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &process);
+  EXPECT_GT(src.render_cpu_seconds(), 0.0);
+  EXPECT_LE(src.render_cpu_seconds(), static_cast<double>(process.tv_sec) + 1e-9 * static_cast<double>(process.tv_nsec));
   EXPECT_TRUE(camera::is_no_new_frame(src.read(f)));
   EXPECT_TRUE(src.deactivate().ok());
   EXPECT_TRUE(src.cleanup().ok());
