@@ -115,6 +115,14 @@ Comparison compare(const std::filesystem::path& dir) {
   // make the run depend on the machine's load (hw::run_unit_uri).
   const auto stats = nlohmann::json::parse(testing::read_text(dir / "loop_stats.json"));
   EXPECT_EQ(stats["device_errors"], 0);
+  // What rendering cost: four cameras at 500 Hz are due 2000 frames a second, and in lockstep
+  // every due frame is rendered (at least one per camera and cycle).
+  const auto& rendering = out.run["rendering"];
+  EXPECT_DOUBLE_EQ(rendering["frames_due_per_s"].get<double>(), 4 * 500.0);
+  EXPECT_GE(rendering["frames"].get<long long>(), 4LL * kCycles);
+  EXPECT_GT(rendering["cpu_s"].get<double>(), 0.0);
+  EXPECT_NEAR(rendering["cores_for_every_frame"].get<double>(),
+              rendering["cpu_s"].get<double>() / rendering["frames"].get<double>() * 2000.0, 1e-12);
   return out;
 }
 
