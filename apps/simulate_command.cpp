@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <vector>
 
 #include "apps/commands.hpp"
@@ -43,17 +42,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
         experiment->run_shard(staged.path(), s.index, s.count);
       } else {
         std::vector<nlohmann::json> docs;
-        for (const std::string& in : *merge) {
-          std::filesystem::path p(in);
-          if (std::filesystem::is_directory(p)) p /= "shard.json";
-          std::ifstream file(p);
-          if (!file) throw std::runtime_error(p.string() + ": cannot open the file");
-          try {
-            docs.push_back(nlohmann::json::parse(file));
-          } catch (const nlohmann::json::exception& e) {
-            throw std::runtime_error(p.string() + ": invalid JSON: " + e.what());
-          }
-        }
+        for (const std::string& in : *merge) docs.push_back(verification::read_shard_document(in, "shard.json").first);
         experiment->merge_shards(docs, staged.path());
       }
       staged.commit();

@@ -15,7 +15,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "apps/cli_numbers.hpp"
 #include "apps/commands.hpp"
@@ -146,16 +145,7 @@ void add_verify_command(CLI::App& app, int& exit_code) {
   merge->callback([inputs, merge_out, min_fraction, &exit_code] {
     std::vector<v::MonteCarloRun> runs;
     for (const std::string& in : *inputs) {
-      std::filesystem::path p(in);
-      if (std::filesystem::is_directory(p)) p /= "monte_carlo.json";
-      std::ifstream file(p);
-      if (!file) throw std::runtime_error(p.string() + ": cannot open the file");
-      nlohmann::json doc;
-      try {
-        doc = nlohmann::json::parse(file);
-      } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(p.string() + ": invalid JSON: " + e.what());
-      }
+      const auto [doc, p] = v::read_shard_document(in, "monte_carlo.json");
       runs.push_back(v::monte_carlo_run_from_json(doc, p.string()));
     }
     const v::MonteCarloRun merged = v::merge_runs(runs);

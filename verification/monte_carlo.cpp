@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <set>
@@ -147,6 +148,18 @@ ParameterSample draw_sample(const MonteCarloSpec& spec, int index) {
     }
   }
   return out;
+}
+
+std::pair<nlohmann::json, std::filesystem::path> read_shard_document(const std::string& path, const std::string& file_name) {
+  std::filesystem::path p(path);
+  if (std::filesystem::is_directory(p)) p /= file_name;
+  std::ifstream file(p);
+  if (!file) throw std::runtime_error(p.string() + ": cannot open the file");
+  try {
+    return {nlohmann::json::parse(file), p};
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(p.string() + ": invalid JSON: " + e.what());
+  }
 }
 
 Shard parse_shard(const std::string& text) {

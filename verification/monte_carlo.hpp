@@ -12,10 +12,12 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -93,6 +95,11 @@ struct Shard {
 
 /// Parses "k/N". @throws std::invalid_argument quoting the text unless 0 <= k < N.
 Shard parse_shard(const std::string& text);
+
+/// One shard's output document for a merge: `path` itself, or `path`/`file_name` when `path` is
+/// a folder (the merge commands take either). Returns the document and the file read.
+/// @throws std::runtime_error "FILE: cannot open the file" or "FILE: invalid JSON: ...".
+std::pair<nlohmann::json, std::filesystem::path> read_shard_document(const std::string& path, const std::string& file_name);
 
 /// The slice's [begin, end) of S samples.
 std::pair<int, int> shard_range(int samples, Shard shard);
