@@ -3,7 +3,9 @@
 // summary.md and summary.json into DIR. Ctrl-C stops the motors, flushes the log and prints the
 // stats. --clock lockstep runs the loop on the simulated world's clock (simulated devices only;
 // hw/run/run_clock.hpp). DIR is built aside and swapped in when the run ends
-// (model/io/atomic_output.hpp): a run that fails to start leaves DIR as it was. --view serves
+// (model/io/atomic_output.hpp): a run that fails to start leaves DIR as it was; a run that
+// safe-stopped keeps what it wrote (run.log, log.csv, summary.json with its stop_reason: the
+// record of what happened) and then fails (hw::LoopSafeStopped). --view serves
 // the live view (docs/live-view.md; loopback only unless --view-any-address).
 #include <fmt/format.h>
 
@@ -14,6 +16,7 @@
 #include "apps/view_options.hpp"
 #include "model/config/input_limits.hpp"
 #include "model/io/atomic_output.hpp"
+#include "hw/run/supervised_loop.hpp"
 #include "systems/runs/loop_run.hpp"
 
 namespace saccade::apps {
@@ -41,7 +44,13 @@ void add_run_command(CLI::App& app, int& exit_code) {
     const std::filesystem::path dir =
         out->empty() ? std::filesystem::path("out") / std::filesystem::path(*config).stem() : std::filesystem::path(*out);
     model::io::StagedFolder staged(dir);
-    run->run(staged.path(), *duration > 0.0 ? std::optional<double>(*duration) : std::nullopt);
+    try {
+      run->run(staged.path(), *duration > 0.0 ? std::optional<double>(*duration) : std::nullopt);
+    } catch (const hw::LoopSafeStopped&) {
+      staged.commit();
+      fmt::print("results of the safe-stopped run in {}\n", dir.string());
+      throw;
+    }
     staged.commit();
     fmt::print("results in {}\n", dir.string());
     exit_code = 0;

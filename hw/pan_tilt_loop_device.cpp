@@ -36,8 +36,9 @@ PanTiltLoopDevice::~PanTiltLoopDevice() {
 }
 
 std::unique_ptr<PanTiltLoopDevice> PanTiltLoopDevice::from_uri(std::string_view uri, std::string name,
-                                                                const std::optional<PanTiltLimits>& host_limits) {
-  auto unit = make_pan_tilt(uri, name, host_limits);
+                                                                const std::optional<PanTiltLimits>& host_limits,
+                                                                const DriverDefaults& defaults) {
+  auto unit = make_pan_tilt(uri, name, host_limits, defaults);
   return std::make_unique<PanTiltLoopDevice>(std::move(name), std::move(unit), std::string(uri));
 }
 

@@ -32,6 +32,7 @@
 #include <string>
 #include <string_view>
 
+#include "hw/driver_defaults.hpp"
 #include "hw/loop_device.hpp"
 #include "hw/pan_tilt_device.hpp"
 #include "hw/safety/joint_limit_source.hpp"
@@ -50,7 +51,8 @@ class PanTiltLoopDevice final : public LoopDevice, public safety::JointLimitSour
   /// its own). Nothing is opened until configure().
   /// @throws std::invalid_argument naming the URI.
   static std::unique_ptr<PanTiltLoopDevice> from_uri(std::string_view uri, std::string name = "pan_tilt",
-                                                     const std::optional<PanTiltLimits>& host_limits = std::nullopt);
+                                                     const std::optional<PanTiltLimits>& host_limits = std::nullopt,
+                                                     const DriverDefaults& defaults = {});
 
   Status read(double t, double period) noexcept override;
   Status write(double t, double period) noexcept override;

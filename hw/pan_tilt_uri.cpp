@@ -54,18 +54,19 @@ PanTiltMode to_mode(std::string_view uri, const std::string& v) {
 using TransportWrap = std::function<std::unique_ptr<Transport>(std::unique_ptr<Transport>)>;
 
 std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_view name,
-                                           const std::optional<PanTiltLimits>& host_limits, const TransportWrap& wrap);
+                                           const std::optional<PanTiltLimits>& host_limits, const DriverDefaults& defaults,
+                                           const TransportWrap& wrap);
 
 // The driver on the simulator's pty, its transport counting into `written`; its URI errors
 // are reported against the devsim URI.
 std::unique_ptr<PanTiltDevice> inner_driver(std::string_view uri, const std::string& driver_uri, std::string_view name,
-                                            const std::optional<PanTiltLimits>& host_limits,
+                                            const std::optional<PanTiltLimits>& host_limits, const DriverDefaults& defaults,
                                             const std::shared_ptr<std::atomic<std::uint64_t>>& written,
                                             const devsim::PtySimulator& simulator) {
   // The driver is destroyed before its simulator (DevsimPanTilt), so the pointer outlives it.
   const devsim::PtySimulator* sim = &simulator;
   try {
-    return make_driver(driver_uri, name, host_limits, [&written, sim](std::unique_ptr<Transport> t) -> std::unique_ptr<Transport> {
+    return make_driver(driver_uri, name, host_limits, defaults, [&written, sim](std::unique_ptr<Transport> t) -> std::unique_ptr<Transport> {
       return std::make_unique<devsim::CountingTransport>(std::move(t), written, [sim] { return sim->bytes_received(); });
     });
   } catch (const std::invalid_argument& e) {
@@ -75,7 +76,8 @@ std::unique_ptr<PanTiltDevice> inner_driver(std::string_view uri, const std::str
 
 // devsim+<scheme>:?<query>: the simulator on a pty and the <scheme>: driver on its slave.
 std::unique_ptr<PanTiltDevice> make_devsim(std::string_view uri, const std::string& inner, std::string_view rest,
-                                           std::string_view name, const std::optional<PanTiltLimits>& host_limits) {
+                                           std::string_view name, const std::optional<PanTiltLimits>& host_limits,
+                                           const DriverDefaults& defaults) {
   // The link-fault keys are the simulator's (hw/devsim/link_fault_schedule.hpp); the rest
   // goes to the driver, which rejects what it does not know.
   std::map<std::string, std::string> keys = internal::split_uri_query(uri, rest);
@@ -130,7 +132,7 @@ std::unique_ptr<PanTiltDevice> make_devsim(std::string_view uri, const std::stri
     auto simulator = std::make_shared<devsim::DynamixelSimulator>(c);
     with_faults(*simulator);
     auto written = std::make_shared<std::atomic<std::uint64_t>>(0);
-    auto driver = inner_driver(uri, "dynamixel:" + simulator->port() + suffix, name, host_limits, written, *simulator);
+    auto driver = inner_driver(uri, "dynamixel:" + simulator->port() + suffix, name, host_limits, defaults, written, *simulator);
     auto angles = std::make_shared<sim::DynamixelSimAngles>(simulator, pan_id, tilt_id, dynamixel::xseries::kCenterCount);
     return std::make_unique<devsim::DevsimPanTilt>(std::move(simulator), std::move(driver), std::move(angles), std::move(written));
   }
@@ -139,7 +141,7 @@ std::unique_ptr<PanTiltDevice> make_devsim(std::string_view uri, const std::stri
     auto simulator = std::make_shared<devsim::PtuSimulator>(c);
     with_faults(*simulator);
     auto written = std::make_shared<std::atomic<std::uint64_t>>(0);
-    auto driver = inner_driver(uri, "ptu:" + simulator->port() + suffix, name, host_limits, written, *simulator);
+    auto driver = inner_driver(uri, "ptu:" + simulator->port() + suffix, name, host_limits, defaults, written, *simulator);
     auto angles = std::make_shared<sim::PtuSimAngles>(simulator, c.pan_resolution, c.tilt_resolution);
     return std::make_unique<devsim::DevsimPanTilt>(std::move(simulator), std::move(driver), std::move(angles), std::move(written));
   }
@@ -147,11 +149,12 @@ std::unique_ptr<PanTiltDevice> make_devsim(std::string_view uri, const std::stri
 }
 
 std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_view name,
-                                           const std::optional<PanTiltLimits>& host_limits, const TransportWrap& wrap) {
+                                           const std::optional<PanTiltLimits>& host_limits, const DriverDefaults& defaults,
+                                           const TransportWrap& wrap) {
   const auto colon = uri.find(':');
   if (colon == std::string_view::npos) bad(uri, "missing scheme (ptu:, ptu+tcp:, dynamixel:, visca:, visca-ip:, devsim+dynamixel:, devsim+ptu:, devsim+visca:, devsim+visca-ip:)");
   const std::string scheme(uri.substr(0, colon));
-  if (scheme.rfind("devsim+", 0) == 0) return make_devsim(uri, scheme.substr(7), uri.substr(colon + 1), name, host_limits);
+  if (scheme.rfind("devsim+", 0) == 0) return make_devsim(uri, scheme.substr(7), uri.substr(colon + 1), name, host_limits, defaults);
   std::string_view rest = uri.substr(colon + 1);
   std::map<std::string, std::string> q = internal::split_uri_query(uri, rest);
   auto take = [&](const std::string& key) { return internal::take_uri_key(q, key); };
@@ -164,6 +167,7 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
     c.name = std::string(name);
     if (!mode.empty()) c.mode = to_mode(uri, mode);
     if (!timeout.empty()) c.command_timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
+    else if (defaults.reply_timeout) c.command_timeout = *defaults.reply_timeout;
     const std::string accel = take("accel");
     if (!accel.empty()) c.acceleration_rad_s2 = to_positive_double(uri, "accel", accel);
     std::unique_ptr<Transport> t;
@@ -193,6 +197,7 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
     }
     if (!mode.empty()) c.mode = to_mode(uri, mode);
     if (!timeout.empty()) c.timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
+    else if (defaults.reply_timeout) c.timeout = *defaults.reply_timeout;
     const std::string baud = take("baud");
     const std::string ids = take("ids");
     const std::string wd = take("watchdog_ms");
@@ -225,9 +230,9 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
 }  // namespace
 
 std::unique_ptr<PanTiltDevice> make_pan_tilt(std::string_view uri, std::string_view name,
-                                             const std::optional<PanTiltLimits>& host_limits) {
-  if (visca::is_visca_uri(uri)) return visca::make_visca_pan_tilt(uri, name);
-  return make_driver(uri, name, host_limits, [](std::unique_ptr<Transport> t) { return t; });
+                                             const std::optional<PanTiltLimits>& host_limits, const DriverDefaults& defaults) {
+  if (visca::is_visca_uri(uri)) return visca::make_visca_pan_tilt(uri, name, defaults);
+  return make_driver(uri, name, host_limits, defaults, [](std::unique_ptr<Transport> t) { return t; });
 }
 
 }  // namespace saccade::hw

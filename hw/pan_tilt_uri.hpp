@@ -36,14 +36,17 @@
 #include <optional>
 #include <string_view>
 
+#include "hw/driver_defaults.hpp"
 #include "hw/pan_tilt_device.hpp"
 
 namespace saccade::hw {
 
 /// Returns an unconfigured driver for `uri`, with `host_limits` programmed where the unit
-/// takes limits (see above).
+/// takes limits (see above), and `defaults` (hw/driver_defaults.hpp) where the URI sets no
+/// value of its own.
 /// @throws std::invalid_argument naming the URI and the offending part (scheme, key, value).
 std::unique_ptr<PanTiltDevice> make_pan_tilt(std::string_view uri, std::string_view name = "pan_tilt",
-                                             const std::optional<PanTiltLimits>& host_limits = std::nullopt);
+                                             const std::optional<PanTiltLimits>& host_limits = std::nullopt,
+                                             const DriverDefaults& defaults = {});
 
 }  // namespace saccade::hw

@@ -8,8 +8,9 @@
 
 namespace saccade::hw {
 
-std::unique_ptr<ZoomFocusDevice> make_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map) {
-  if (visca::is_visca_uri(uri)) return visca::make_visca_zoom_focus(uri, name, map);
+std::unique_ptr<ZoomFocusDevice> make_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map,
+                                                 const DriverDefaults& defaults) {
+  if (visca::is_visca_uri(uri)) return visca::make_visca_zoom_focus(uri, name, map, defaults);
   throw std::invalid_argument("device URI '" + std::string(uri) +
                               "': unknown zoom-focus scheme (visca:, visca-ip:, devsim+visca:, devsim+visca-ip:)");
 }

@@ -8,11 +8,14 @@
 #include <memory>
 #include <string_view>
 
+#include "hw/driver_defaults.hpp"
 #include "hw/zoom_focus_device.hpp"
 
 namespace saccade::hw {
 
-/// An unconfigured driver for `uri`. @throws std::invalid_argument naming the URI.
-std::unique_ptr<ZoomFocusDevice> make_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map);
+/// An unconfigured driver for `uri`, with `defaults` where the URI sets no value of its own
+/// (hw/driver_defaults.hpp). @throws std::invalid_argument naming the URI.
+std::unique_ptr<ZoomFocusDevice> make_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map,
+                                                 const DriverDefaults& defaults = {});
 
 }  // namespace saccade::hw

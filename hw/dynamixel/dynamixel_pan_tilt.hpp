@@ -79,6 +79,8 @@ class DynamixelPanTilt final : public PanTiltDevice {
   [[nodiscard]] PanTiltMode mode() const override { return config_.mode; }
   [[nodiscard]] Link link() const { return link_; }
   [[nodiscard]] const BusCounters& bus_counters() const { return bus_.counters(); }
+  /// The settings it was built with (the URI's and the run's, hw/pan_tilt_uri.hpp).
+  [[nodiscard]] const DynamixelPanTiltConfig& config() const { return config_; }
   [[nodiscard]] std::uint32_t saturated() const { return saturated_; }
   [[nodiscard]] std::uint16_t model_number(int axis) const { return models_[static_cast<std::size_t>(axis)]; }
   /// Whether the cycle read is a Fast Sync Read (decided at configure()).

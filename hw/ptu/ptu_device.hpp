@@ -84,6 +84,8 @@ class PtuDevice final : public PanTiltDevice {
   [[nodiscard]] Link link() const { return link_; }
   [[nodiscard]] const PtuParameters& parameters() const { return params_; }
   [[nodiscard]] const PtuCounters& counters() const { return counters_; }
+  /// The settings it was built with (the URI's and the run's, hw/pan_tilt_uri.hpp).
+  [[nodiscard]] const PtuConfig& config() const { return config_; }
   /// Radians per position step of each axis (valid after configure()).
   [[nodiscard]] double pan_step() const { return pan_step_; }
   [[nodiscard]] double tilt_step() const { return tilt_step_; }

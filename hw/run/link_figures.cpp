@@ -4,6 +4,7 @@
 #include "hw/devsim/devsim_pan_tilt.hpp"
 #include "hw/pan_tilt_loop_device.hpp"
 #include "hw/ptu/ptu_device.hpp"
+#include "hw/visca/visca_pan_tilt.hpp"
 
 namespace saccade::hw {
 
@@ -15,6 +16,20 @@ nlohmann::json link_figures(const std::vector<LoopDevice*>& devices) {
     PanTiltDevice* driver = &unit->unit();
     auto* devsim = dynamic_cast<devsim::DevsimPanTilt*>(driver);
     if (devsim) driver = &devsim->driver();
+    if (auto* visca = dynamic_cast<visca::ViscaPanTilt*>(driver)) {
+      // The camera's one link (its lens, if bound, shares it: hw/visca/visca_uri.hpp).
+      const visca::ViscaCounters& c = visca->link().counters();
+      out[dev->name()] = {{"driver",
+                           {{"timeouts", c.timeouts},
+                            {"garbage", c.garbage},
+                            {"stale", c.stale},
+                            {"rejected", c.rejected},
+                            {"buffer_full", c.buffer_full},
+                            {"cancels", c.cancels},
+                            {"resyncs", c.resyncs},
+                            {"reconnects", c.reconnects}}}};
+      continue;
+    }
     const auto* ptu = dynamic_cast<const ptu::PtuDevice*>(driver);
     if (!ptu) continue;
     const ptu::PtuCounters& c = ptu->counters();

@@ -36,13 +36,9 @@ void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode&
                              uri));
 }
 
-std::string run_unit_uri(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
-                             const std::string& uri) {
-  require_simulated_pan_tilt(clock, node, key, uri);  // in lockstep: a devsim+ URI
-  if (clock != RunClock::kLockstep) return uri;
-  if (uri.find("timeout_ms=") != std::string::npos) return uri;
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(LockstepClock::kSettleTimeout).count();
-  return uri + (uri.find('?') == std::string::npos ? "?" : "&") + fmt::format("timeout_ms={}", ms);
+DriverDefaults driver_defaults(RunClock clock) {
+  if (clock != RunClock::kLockstep) return {};
+  return {std::chrono::duration_cast<std::chrono::milliseconds>(LockstepClock::kSettleTimeout)};
 }
 
 void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& root, const std::vector<std::string>& names,

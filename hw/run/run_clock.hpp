@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hw/clock.hpp"
+#include "hw/driver_defaults.hpp"
 #include "hw/loop_device.hpp"
 #include "model/config/yaml_config.hpp"
 
@@ -38,15 +39,14 @@ enum class RunClock { kWall, kLockstep };
 /// Lockstep only: fails `node`.`key` unless `uri` is a simulated pan-tilt or zoom-focus unit (devsim+...).
 void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
                                 const std::string& uri);
-/// The URI a run opens for its pan-tilt or zoom-focus unit `node`.`key` = `uri`. On the wall
-/// clock, `uri`. Lockstep: fails `node`.`key` unless `uri` is simulated
-/// (require_simulated_pan_tilt), and a devsim+ unit that sets no `timeout_ms` gets one of
-/// LockstepClock::kSettleTimeout. The simulated world stands still while the loop waits for a
-/// reply, so a reply late in wall time (a loaded machine) is no link fault there; with the
-/// drivers' real-time timeouts (20 ms, 100 ms) a descheduled simulator thread cost a reading,
-/// the loop kept the previous angle, and two runs of one config differed.
-std::string run_unit_uri(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
-                             const std::string& uri);
+/// What the run's unit drivers get where their URIs set nothing (hw/driver_defaults.hpp). On
+/// the wall clock nothing: each driver's own reply timeout (20 ms, 100 ms), which models a
+/// real link. Lockstep: a reply timeout of LockstepClock::kSettleTimeout. The simulated world
+/// stands still while the loop waits for a reply, so a reply late in wall time (a loaded
+/// machine) is no link fault there; with the real-time timeouts a descheduled simulator thread
+/// cost a reading, the loop kept the previous angle, and two runs of one config differed. A
+/// URI's own timeout_ms still wins (a test of the timeout itself).
+[[nodiscard]] DriverDefaults driver_defaults(RunClock clock);
 /// Lockstep only: fails `root`.cameras naming the first camera whose URI is not `sim:`.
 void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& root,
                                const std::vector<std::string>& names, const std::vector<std::string>& uris);

@@ -210,7 +210,7 @@ void SupervisedLoop::finish(const LoopResult& result) const {
                supervisor_->fault_message());
   }
   if (result.safe_stop()) {
-    throw std::runtime_error(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", to_string(result.reason), result.t,
+    throw LoopSafeStopped(fmt::format("loop safe-stopped ({}) at t = {:.4f} s: {} {}", to_string(result.reason), result.t,
                                          result.device, result.message));
   }
 }

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,13 @@ class RunWatcher : public CycleObserver {
  public:
   /// After the run's last part (a recovery's restarts included), with its result.
   virtual void on_run_end(const LoopResult& result) = 0;
+};
+
+/// A run that started, safe-stopped and has written its outputs (SupervisedLoop::finish): unlike
+/// a run that failed before its loop ran, its results describe what happened and are kept.
+class LoopSafeStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class SupervisedLoop {
@@ -100,7 +108,8 @@ class SupervisedLoop {
   /// supervisor_figures()'s `recovery`: {max_restarts, safe_stops, restarts, events}.
   [[nodiscard]] nlohmann::json recovery_figures() const;
   /// Called last, after the kind has written its outputs: prints a latched safety fault and
-  /// @throws std::runtime_error if the loop safe-stopped (exit code 1 from `saccade run`).
+  /// @throws LoopSafeStopped if the loop safe-stopped (`saccade run` keeps the outputs and
+  /// fails).
   void finish(const LoopResult& result) const;
 
  private:

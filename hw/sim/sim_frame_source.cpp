@@ -8,10 +8,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <span>
 #include <stdexcept>
+#include <vector>
+
+#include "model/imperfections/camera_auto_exposure.hpp"
+#include "model/imperfections/frame_latency_line.hpp"
 
 namespace saccade::hw::sim {
 
@@ -113,40 +118,99 @@ std::int64_t thread_cpu_ns() noexcept {
 }  // namespace
 
 void SimFrameSource::render_loop() {
-  // The block's inputs: angles and rates at the render instant. Allocated once per activation,
-  // before the first frame.
-  model::PortValue angles{Eigen::VectorXd::Zero(2), {}}, rates{Eigen::VectorXd::Zero(2), {}};
-  model::PortValue focal_length{Eigen::VectorXd::Zero(1), {}}, focus_distance{Eigen::VectorXd::Zero(1), {}};
-  const model::PortValue* inputs[4] = {&angles, &rates, &focal_length, &focus_distance};
-  const model::InputPorts u(std::span<const model::PortValue* const>(inputs, cam_->lens ? 4 : 2));
+  // The state the unit and the lens report at the render instant, and the render block's
+  // inputs (the same values, or through the frame latency line those of N frames ago). Allocated
+  // once per activation, before the first frame.
+  const bool lens = cam_->lens != nullptr;
+  const size_t pose_ports = lens ? 4 : 2;  // angles, rates[, focal_length, focus_distance]
+  std::array<model::PortValue, 4> now{model::PortValue{Eigen::VectorXd::Zero(2), {}}, model::PortValue{Eigen::VectorXd::Zero(2), {}},
+                                      model::PortValue{Eigen::VectorXd::Zero(1), {}}, model::PortValue{Eigen::VectorXd::Zero(1), {}}};
+  std::array<model::PortValue, 4> delayed = now;
+  std::array<const model::PortValue*, 4> now_inputs{&now[0], &now[1], &now[2], &now[3]};
+  const model::InputPorts u_now(std::span<const model::PortValue* const>(now_inputs.data(), pose_ports));
+  model::OutputPorts y_delayed(std::span<model::PortValue>(delayed.data(), pose_ports));
+
+  std::optional<model::imperfections::FrameLatencyLine> latency_line;
+  model::BlockState line_state;
+  Eigen::VectorXd line_next;
+  if (cam_->render.latency > 0.0) {
+    model::imperfections::FrameLatencyLineParams lp;
+    lp.ports = {{"angles", 2, "rad"}, {"rates", 2, "rad/s"}};
+    if (lens) {
+      lp.ports.push_back({"focal_length", 1, "m"});
+      lp.ports.push_back({"focus_distance", 1, "m"});
+    }
+    lp.latency = cam_->render.latency;
+    lp.frame_period = cam_->render.frame_period;
+    latency_line.emplace(lp);
+    line_state = latency_line->initial_state();
+    line_next = line_state.xd;
+  }
+  const std::array<model::PortValue, 4>& pose = latency_line ? delayed : now;
+
+  std::optional<model::imperfections::CameraAutoExposure> response;
+  model::BlockState response_state;
+  Eigen::VectorXd response_next;
+  model::PortValue gains{Eigen::VectorXd::Ones(3), {}}, metered;
+  const model::PortValue* metered_input[1] = {&metered};
+  const model::InputPorts u_metered(std::span<const model::PortValue* const>(metered_input, 1));
+  if (cam_->response) {
+    response.emplace(*cam_->response);
+    response_state = response->initial_state();
+    response_next = response_state.xd;
+  }
+
+  std::vector<const model::PortValue*> render_inputs;
+  for (size_t i = 0; i < pose_ports; ++i) render_inputs.push_back(&pose[i]);
+  if (response) render_inputs.push_back(&gains);  // CameraRenderBlock::gains_input_index()
+  const model::InputPorts u(std::span<const model::PortValue* const>(render_inputs.data(), render_inputs.size()));
   model::PortValue output;
   const model::BlockState x;
   std::uint64_t next = 0;
   try {
     while (running_.load(std::memory_order_relaxed)) {
-      const Nanoseconds now = clock_.now();
+      const Nanoseconds now_t = clock_.now();
       const Nanoseconds due = due_time(next);
-      if (now < due) {
+      if (now_t < due) {
         clock_.wait_until(due, kMaxPoll);
         continue;
       }
-      const std::uint64_t n = std::max(newest_due(now), next);
+      const std::uint64_t n = std::max(newest_due(now_t), next);
       const Nanoseconds t_n = due_time(n);
+      const double s_n = world_->scene_time(t_n);
       const PlatformAngles a = cam_->platform->angles();
-      angles.vector << a.pan, a.tilt;
-      rates.vector << a.pan_rate, a.tilt_rate;
-      if (cam_->lens) {
+      now[0].vector << a.pan, a.tilt;
+      now[1].vector << a.pan_rate, a.tilt_rate;
+      if (lens) {
         const LensState l = cam_->lens->lens();
-        focal_length.vector[0] = l.focal_length;
-        focus_distance.vector[0] = l.focus_distance;
+        now[2].vector[0] = l.focal_length;
+        now[3].vector[0] = l.focus_distance;
       }
+      if (latency_line) {
+        // The frames skipped since the last render step the line too (with the state sampled
+        // now, the only one the thread has), so it stays N due frames long.
+        for (std::uint64_t k = next; k < n; ++k) {
+          latency_line->update(s_n, line_state, u_now, line_next);
+          line_state.xd.swap(line_next);
+        }
+        latency_line->output(s_n, line_state, u_now, y_delayed);
+        latency_line->update(s_n, line_state, u_now, line_next);
+        line_state.xd.swap(line_next);
+      }
+      if (response) gains.vector = model::imperfections::CameraAutoExposure::gains_of(response_state.xd);
       camera::Frame& f = frames_.back();
       output.frame = f.image;  // render into the slot (same size and type: no reallocation)
       model::OutputPorts y(std::span<model::PortValue>(&output, 1));
       const std::int64_t cpu_before = thread_cpu_ns();
-      block_->output(world_->scene_time(t_n), x, u, y);
-      render_cpu_ns_.fetch_add(thread_cpu_ns() - cpu_before, std::memory_order_relaxed);
+      block_->output(s_n, x, u, y);
       if (output.frame.data != f.image.data) output.frame.copyTo(f.image);
+      if (response) {
+        // The camera meters the frame it output and sets the next one's gains.
+        metered.frame = f.image;
+        response->update(s_n, response_state, u_metered, response_next);
+        response_state.xd.swap(response_next);
+      }
+      render_cpu_ns_.fetch_add(thread_cpu_ns() - cpu_before, std::memory_order_relaxed);
       f.time = t_n;
       f.device_time = t_n - t0_;
       f.sequence = n;

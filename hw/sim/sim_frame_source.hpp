@@ -21,6 +21,16 @@
 // instead of starving the loop thread that consumes them (as real cameras would not load the
 // host's CPU at all).
 //
+// The camera's imperfections (world.imperfections, docs/imperfections.md), as the simulation's
+// boundary has them and with its blocks: exposure-start jitter, the lens PSF and OLPF (the
+// render settings); a frame latency L = N T (render.latency > 0): frame n shows the exposure
+// that ended L earlier, rendered from the platform's angles, rates and lens sampled N frames
+// earlier (model/imperfections/frame_latency_line.hpp, stepped once per due frame; a frame the
+// thread is too slow for steps the line with the state sampled now), and stamped t_n, the
+// instant it is delivered, as the simulation's controller sees it; the camera's auto exposure and
+// white balance (SimCamera::response: model/imperfections/camera_auto_exposure.hpp, metering each
+// rendered frame for the next one's gains).
+//
 // Lockstep (hw/lockstep_clock.hpp): on a LockstepClock the source is a participant (the run
 // registers it): the render thread waits on the clock (TimeSource::wait_until, woken when world
 // time moves), and wait_ready(D) returns once the newest frame due at D is rendered, so the

@@ -27,7 +27,13 @@ SimulatedWorld::SimulatedWorld(std::shared_ptr<const model::scene::SceneRenderer
     if (!c.lens && c.render.zoom_focus_inputs) {
       throw std::invalid_argument(fmt::format("simulated world: camera '{}' takes zoom/focus inputs but has no lens", c.name));
     }
+    if (c.response.has_value() != c.render.gains_input) {
+      throw std::invalid_argument(fmt::format("simulated world: camera '{}': a gains input needs the camera's auto exposure "
+                                              "(response), and a response a gains input",
+                                              c.name));
+    }
     try {
+      if (c.response) (void)model::imperfections::CameraAutoExposure(*c.response);
       const model::scene::CameraRenderBlock check(renderer_, c.head, c.render);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(fmt::format("simulated world: camera '{}': {}", c.name, e.what()));

@@ -19,6 +19,7 @@
 #include "hw/clock.hpp"
 #include "hw/sim/lens_state_provider.hpp"
 #include "hw/sim/pan_tilt_angle_provider.hpp"
+#include "model/imperfections/camera_auto_exposure.hpp"
 #include "model/optics/camera_head.hpp"
 #include "model/scene/camera_render_block.hpp"
 #include "model/scene/renderer.hpp"
@@ -28,7 +29,9 @@ namespace saccade::hw::sim {
 /// One simulated camera: camera `render.camera_number` of `head`, whose platform is `platform`.
 /// `render` carries the frame period (1 / fps), exposure, sensor, pixel pitch and noise stream
 /// exactly as for model::scene::CameraRenderBlock (its `offset` is unused: frames are paced
-/// from the source's activation).
+/// from the source's activation), and the camera's side of world.imperfections as the
+/// simulation's render block takes it: the camera timing (`latency`, `exposure_offset`), the
+/// lens PSF and OLPF (`optical_filter`) and, with `response`, the `gains` input.
 struct SimCamera {
   std::string name;  ///< e.g. "cam1" (Zhao et al.), "left" (Oike et al.)
   std::shared_ptr<const model::optics::CameraHead> head;
@@ -38,6 +41,11 @@ struct SimCamera {
   /// With a lens, `render.zoom_focus_inputs` must be set: frames render at its focal length
   /// and in-focus distance at the render instant.
   std::shared_ptr<const LensStateProvider> lens = nullptr;
+  /// The camera's own auto exposure and white balance (world.imperfections.auto_exposure,
+  /// .white_balance), or none. With it `render.gains_input` must be set: the source meters
+  /// every frame it renders and sets the gains of the next one
+  /// (model/imperfections/camera_auto_exposure.hpp, the block the simulation uses).
+  std::optional<model::imperfections::CameraAutoExposureParams> response = std::nullopt;
 };
 
 class SimulatedWorld {

@@ -92,6 +92,7 @@ class ViscaLink {
   [[nodiscard]] int address() const { return config_.address; }
   [[nodiscard]] Link link() const { return link_; }
   [[nodiscard]] const ViscaCounters& counters() const { return counters_; }
+  [[nodiscard]] const ViscaLinkConfig& config() const { return config_; }
   [[nodiscard]] std::uint32_t skipped_bytes() const { return framer_.skipped_bytes(); }
   [[nodiscard]] Job socket_job(int socket) const { return sockets_[static_cast<std::size_t>(socket - 1)].job; }
   [[nodiscard]] std::string_view describe() const { return transport_->describe(); }

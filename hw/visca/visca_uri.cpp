@@ -32,12 +32,13 @@ struct Parsed {
   std::string mode;
 };
 
-Parsed parse(std::string_view uri) {
+Parsed parse(std::string_view uri, const DriverDefaults& defaults = {}) {
   const auto colon = uri.find(':');
   if (colon == std::string_view::npos) bad(uri, "missing scheme");
   const std::string_view scheme = uri.substr(0, colon);
   std::string_view rest = uri.substr(colon + 1);
   Parsed p{};
+  if (defaults.reply_timeout) p.timeout = *defaults.reply_timeout;
   if (scheme == "visca") p.kind = Parsed::Kind::kSerial;
   else if (scheme == "visca-ip") p.kind = Parsed::Kind::kIp;
   else if (scheme == "devsim+visca") p.kind = Parsed::Kind::kDevsim;
@@ -134,8 +135,8 @@ std::string devsim_camera_name(std::string_view uri) {
   return p.kind == Parsed::Kind::kDevsim || p.kind == Parsed::Kind::kDevsimIp ? p.where : std::string();
 }
 
-std::unique_ptr<PanTiltDevice> make_visca_pan_tilt(std::string_view uri, std::string_view name) {
-  const Parsed p = parse(uri);
+std::unique_ptr<PanTiltDevice> make_visca_pan_tilt(std::string_view uri, std::string_view name, const DriverDefaults& defaults) {
+  const Parsed p = parse(uri, defaults);
   const PanTiltMode mode = p.mode == "position" ? PanTiltMode::kPosition : PanTiltMode::kVelocity;
   if (p.kind == Parsed::Kind::kSerial || p.kind == Parsed::Kind::kIp) {
     return std::make_unique<ViscaPanTilt>(std::string(name), real_link(uri, p), ViscaCameraUnits{}, mode);
@@ -146,8 +147,9 @@ std::unique_ptr<PanTiltDevice> make_visca_pan_tilt(std::string_view uri, std::st
   return std::make_unique<devsim::DevsimPanTilt>(devsim::DevsimPanTilt::SharedSimulator{cam, cam.get()}, std::move(driver), std::move(angles));
 }
 
-std::unique_ptr<ZoomFocusDevice> make_visca_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map) {
-  const Parsed p = parse(uri);
+std::unique_ptr<ZoomFocusDevice> make_visca_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map,
+                                                       const DriverDefaults& defaults) {
+  const Parsed p = parse(uri, defaults);
   if (!p.mode.empty()) bad(uri, "'mode' is a pan-tilt key; a zoom-focus unit takes none");
   if (p.kind == Parsed::Kind::kSerial || p.kind == Parsed::Kind::kIp) {
     return std::make_unique<ViscaZoomFocus>(std::string(name), real_link(uri, p), map);

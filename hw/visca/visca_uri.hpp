@@ -4,7 +4,8 @@
 //   visca-ip:192.168.0.100:52381              VISCA over IP (UDP; port default 52381)
 //   devsim+visca:left                         the simulated camera `left` on a pty
 //   devsim+visca-ip:left                      the simulated camera `left` on loopback UDP
-// Optional keys: timeout_ms=<per reply> (default 100), mode=velocity|position (pan-tilt).
+// Optional keys: timeout_ms=<per reply> (default: DriverDefaults::reply_timeout, else 100),
+// mode=velocity|position (pan-tilt).
 // One camera is one link: a pan-tilt and a zoom-focus device made from URIs naming the same
 // port (or the same simulated camera) share it (hw/visca/visca_link.hpp), and keys that
 // configure the link must then agree. Unknown keys are errors.
@@ -14,6 +15,7 @@
 #include <string>
 #include <string_view>
 
+#include "hw/driver_defaults.hpp"
 #include "hw/pan_tilt_device.hpp"
 #include "hw/zoom_focus_device.hpp"
 
@@ -24,8 +26,9 @@ namespace saccade::hw::visca {
 /// The simulated camera's name of a devsim+visca: / devsim+visca-ip: URI (empty otherwise).
 [[nodiscard]] std::string devsim_camera_name(std::string_view uri);
 /// @throws std::invalid_argument naming the URI and the offending part.
-std::unique_ptr<PanTiltDevice> make_visca_pan_tilt(std::string_view uri, std::string_view name);
+std::unique_ptr<PanTiltDevice> make_visca_pan_tilt(std::string_view uri, std::string_view name, const DriverDefaults& defaults = {});
 /// @throws std::invalid_argument naming the URI and the offending part (mode= is refused).
-std::unique_ptr<ZoomFocusDevice> make_visca_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map);
+std::unique_ptr<ZoomFocusDevice> make_visca_zoom_focus(std::string_view uri, std::string_view name, const model::optics::LensMap& map,
+                                                       const DriverDefaults& defaults = {});
 
 }  // namespace saccade::hw::visca

@@ -304,6 +304,42 @@ model::scene::CameraRenderSettings fv_ptz_render_settings(const OikeSystemConfig
   return cs;
 }
 
+model::scene::CameraRenderSettings fv_ptz_world_render_settings(const OikeSystemConfig& c, int i) {
+  model::scene::CameraRenderSettings cs = fv_ptz_render_settings(c, i);
+  const auto& lighting = c.imperfections.lighting;
+  cs.optical_filter = lighting.optics;
+  cs.gains_input = lighting.camera_response();
+  const auto& timing = c.imperfections.camera_timing;
+  cs.latency = timing.frame_latency;
+  cs.exposure_offset =
+      model::imperfections::exposure_offsets(timing.exposure_jitter, c.imperfections.seed, static_cast<std::uint64_t>(cs.noise_stream));
+  return cs;
+}
+
+std::optional<model::imperfections::CameraAutoExposureParams> fv_ptz_camera_response(const OikeSystemConfig& c) {
+  const auto& lighting = c.imperfections.lighting;
+  if (!lighting.camera_response()) return std::nullopt;
+  model::imperfections::CameraAutoExposureParams ap;
+  ap.period = 1.0 / c.frame_rate;
+  ap.gamma = c.camera.sensor.gamma;
+  ap.output = c.camera.sensor.output;
+  ap.width = c.camera.width;
+  ap.height = c.camera.height;
+  ap.exposure_time_constant = lighting.auto_exposure.time_constant;
+  ap.min_gain = lighting.auto_exposure.min_gain;
+  ap.max_gain = lighting.auto_exposure.max_gain;
+  ap.white_balance_time_constant = lighting.white_balance.time_constant;
+  return ap;
+}
+
+std::shared_ptr<const model::scene::Scene> oike_world_scene(const OikeSystemConfig& c,
+                                                            const std::shared_ptr<const model::scene::Scene>& scene) {
+  if (!c.imperfections.lighting.illumination.enabled()) return scene;
+  auto lit = std::make_shared<model::scene::Scene>(*scene);
+  lit->light = c.imperfections.lighting.illumination;
+  return lit;
+}
+
 estimation::kmeans::StereoTrackerParams oike_tracker_params(const OikeSystemConfig& c,
                                                            estimation::kmeans::CouplingMethod method) {
   estimation::kmeans::StereoTrackerParams tp;
@@ -509,13 +545,7 @@ void connect_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& c, co
 OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene,
                                estimation::kmeans::CouplingMethod method) {
   const auto& lighting = c.imperfections.lighting;
-  auto lit_scene = scene.scene;
-  if (lighting.illumination.enabled()) {
-    auto s = std::make_shared<model::scene::Scene>(*scene.scene);
-    s->light = lighting.illumination;
-    lit_scene = s;
-  }
-  auto renderer = std::make_shared<const model::scene::SceneRenderer>(lit_scene, c.render);
+  auto renderer = std::make_shared<const model::scene::SceneRenderer>(oike_world_scene(c, scene.scene), c.render);
   const Eigen::Vector3d p0 = scene.trajectory->at(0.0).p_W;
   const char* side[2] = {"left", "right"};
 
@@ -533,26 +563,9 @@ OikeDiagram build_oike_diagram(const OikeSystemConfig& c, const OikeScene& scene
     // model itself unless world.imperfections.calibration makes the two differ.
     const auto world_unit =
         c.imperfections.calibration.enabled() ? fv_ptz_world_head(c, i) : tp.cameras[static_cast<size_t>(i)].unit;
-    model::scene::CameraRenderSettings render_settings = fv_ptz_render_settings(c, i);
-    render_settings.optical_filter = lighting.optics;
-    render_settings.gains_input = lighting.camera_response();
-    const auto& timing = c.imperfections.camera_timing;
-    render_settings.latency = timing.frame_latency;
-    render_settings.exposure_offset = model::imperfections::exposure_offsets(timing.exposure_jitter, c.imperfections.seed,
-                                                                             static_cast<std::uint64_t>(render_settings.noise_stream));
-    b.add<model::scene::CameraRenderBlock>("cam_" + s, renderer, world_unit, render_settings);
-    if (lighting.camera_response()) {
-      model::imperfections::CameraAutoExposureParams ap;
-      ap.period = 1.0 / c.frame_rate;
-      ap.gamma = c.camera.sensor.gamma;
-      ap.output = c.camera.sensor.output;
-      ap.width = c.camera.width;
-      ap.height = c.camera.height;
-      ap.exposure_time_constant = lighting.auto_exposure.time_constant;
-      ap.min_gain = lighting.auto_exposure.min_gain;
-      ap.max_gain = lighting.auto_exposure.max_gain;
-      ap.white_balance_time_constant = lighting.white_balance.time_constant;
-      b.add<model::imperfections::CameraAutoExposure>("camera_response_" + s, ap);
+    b.add<model::scene::CameraRenderBlock>("cam_" + s, renderer, world_unit, fv_ptz_world_render_settings(c, i));
+    if (const auto response = fv_ptz_camera_response(c)) {
+      b.add<model::imperfections::CameraAutoExposure>("camera_response_" + s, *response);
     }
 
     auto& init = tp.initialisation[static_cast<size_t>(i)];

@@ -28,6 +28,7 @@
 #include "model/diagram.hpp"
 #include "model/diagram_builder.hpp"
 #include "model/imperfections/calibration_error.hpp"
+#include "model/imperfections/camera_auto_exposure.hpp"
 #include "model/imperfections/world_imperfections.hpp"
 #include "model/plants/focus_mechanism.hpp"
 #include "model/plants/ptu_velocity_unit.hpp"
@@ -157,6 +158,17 @@ struct OikeScene {
 [[nodiscard]] int partner_delay_frames(const OikeSystemConfig& config);
 /// Camera i's render settings (zoom/focus inputs, noise stream i).
 [[nodiscard]] model::scene::CameraRenderSettings fv_ptz_render_settings(const OikeSystemConfig& config, int i);
+/// The world's camera i (the simulation boundary's render block, and `saccade run`'s sim:
+/// camera): fv_ptz_render_settings with world.imperfections' camera side, the lens PSF and
+/// OLPF (optics), the gains input of the camera response, the frame latency and the
+/// exposure-start jitter (camera_timing, drawn from imperfections.seed per noise stream).
+[[nodiscard]] model::scene::CameraRenderSettings fv_ptz_world_render_settings(const OikeSystemConfig& config, int i);
+/// The world's cameras' auto exposure and white balance (world.imperfections.auto_exposure,
+/// .white_balance), or nullopt when both are off.
+[[nodiscard]] std::optional<model::imperfections::CameraAutoExposureParams> fv_ptz_camera_response(const OikeSystemConfig& config);
+/// The scene as the world lights it: `scene` with world.imperfections.illumination's light.
+[[nodiscard]] std::shared_ptr<const model::scene::Scene> oike_world_scene(const OikeSystemConfig& config,
+                                                                        const std::shared_ptr<const model::scene::Scene>& scene);
 
 /// The inputs Oike et al.'s discrete controller needs and the outputs it drives, per camera
 /// (index 0 left, 1 right): "block.port" names a boundary connects (simulation: render blocks

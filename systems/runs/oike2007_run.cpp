@@ -238,6 +238,7 @@ class Oike2007Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = oike::OikeSystemConfig::from_yaml(doc.root());
+      check_run_imperfections(doc.root(), system_.imperfections, ImperfectionSystem::kOike2007);
     }
     const int method = root.get_or<int>("method", 3);
     if (method < 1 || method > 3) root.fail("method", "must be 1, 2 or 3 (Oike et al. Sec. 4)");
@@ -258,8 +259,7 @@ class Oike2007Run final : public LoopRun {
       const ConfigNode p = root.child("pan_tilt");
       for (int i = 0; i < 2; ++i) {
         pan_tilt_[static_cast<size_t>(i)] = p.get<std::string>(kSide[static_cast<size_t>(i)]);
-        pan_tilt_[static_cast<size_t>(i)] =
-            hw::run_unit_uri(clock_, p, kSide[static_cast<size_t>(i)], pan_tilt_[static_cast<size_t>(i)]);
+        hw::require_simulated_pan_tilt(clock_, p, kSide[static_cast<size_t>(i)], pan_tilt_[static_cast<size_t>(i)]);
       }
     }
     if (const auto w = root.optional_child("world")) world_ = WorldConfig::from_yaml(*w);
@@ -295,7 +295,8 @@ class Oike2007Run final : public LoopRun {
     for (int i = 0; i < 2; ++i) {
       const char* side = kSide[static_cast<size_t>(i)];
       try {
-        auto probe = hw::make_pan_tilt(pan_tilt_[static_cast<size_t>(i)], kUnit[static_cast<size_t>(i)]);
+        auto probe = hw::make_pan_tilt(pan_tilt_[static_cast<size_t>(i)], kUnit[static_cast<size_t>(i)], std::nullopt,
+                                    hw::driver_defaults(clock_));
         if (probe->mode() != hw::PanTiltMode::kVelocity) p.fail(side, "oike2007 needs a velocity-mode unit (Oike et al. Sec. 5)");
         if (world_ && dynamic_cast<hw::devsim::DevsimPanTilt*>(probe.get()) == nullptr) {
           p.fail(side, "sim: cameras need a simulated unit (devsim+ptu:, devsim+visca:) to know where they look");
@@ -362,7 +363,7 @@ class Oike2007Run final : public LoopRun {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
     std::array<std::unique_ptr<hw::PanTiltLoopDevice>, 2> units;
-    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], hw::host_limits(safety_));
+    for (size_t i = 0; i < 2; ++i) units[i] = hw::PanTiltLoopDevice::from_uri(pan_tilt_[i], kUnit[i], hw::host_limits(safety_), hw::driver_defaults(clock_));
     safety::HaltGuard halt_guard({units[0].get(), units[1].get()});
     const auto clock_owner = hw::make_run_clock(clock_, loop_.spin_margin);
     hw::Clock& clock = *clock_owner;
@@ -574,6 +575,7 @@ class Oike2007Run final : public LoopRun {
     if (world_) {
       const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
       const oike::OikeSystemConfig wc = oike::OikeSystemConfig::from_yaml(doc.root());
+      check_run_imperfections(doc.root(), wc.imperfections, ImperfectionSystem::kOike2007);
       const oike::OikeScene scene = oike::OikeScene::from_yaml(doc.root().child("scene"), duration_);
       const Eigen::Vector3d p0 = scene.trajectory->at(0.0).p_W;
       for (int i = 0; i < 2; ++i) {

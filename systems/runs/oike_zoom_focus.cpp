@@ -24,6 +24,7 @@ std::optional<OikeZoomFocus> OikeZoomFocus::from_yaml(const model::config::Confi
   const auto node = root.optional_child("zoom_focus");
   if (!node) return std::nullopt;
   OikeZoomFocus z;
+  z.defaults_ = hw::driver_defaults(clock);
   const auto truth = model::optics::LensMap::geometric_parfocal(system.zoom.min_focal_length, system.zoom.max_focal_length,
                                                                 system.focus.near_distance, system.focus.far_distance);
   z.map_ = truth;
@@ -31,9 +32,10 @@ std::optional<OikeZoomFocus> OikeZoomFocus::from_yaml(const model::config::Confi
   z.initial_zoom_ = truth.zoom_for_focal_length(system.zoom.initial_focal_length);
   z.initial_focus_ = system.focus.initial_position;
   for (size_t i = 0; i < 2; ++i) {
-    z.uris_[i] = hw::run_unit_uri(clock, *node, kSide[i], node->get<std::string>(kSide[i]));
+    z.uris_[i] = node->get<std::string>(kSide[i]);
+    hw::require_simulated_pan_tilt(clock, *node, kSide[i], z.uris_[i]);
     try {
-      (void)hw::make_zoom_focus(z.uris_[i], fmt::format("lens_{}", kSide[i]), z.map_);
+      (void)hw::make_zoom_focus(z.uris_[i], fmt::format("lens_{}", kSide[i]), z.map_, z.defaults_);
     } catch (const std::invalid_argument& e) {
       node->fail(kSide[i], e.what());
     }
@@ -63,7 +65,7 @@ std::array<std::unique_ptr<hw::ZoomFocusLoopDevice>, 2> OikeZoomFocus::make_devi
   std::array<std::unique_ptr<hw::ZoomFocusLoopDevice>, 2> out;
   for (size_t i = 0; i < 2; ++i) {
     const std::string name = fmt::format("lens_{}", kSide[i]);
-    out[i] = std::make_unique<hw::ZoomFocusLoopDevice>(name, hw::make_zoom_focus(uris_[i], name, map_), uris_[i]);
+    out[i] = std::make_unique<hw::ZoomFocusLoopDevice>(name, hw::make_zoom_focus(uris_[i], name, map_, defaults_), uris_[i]);
     const std::string sim = hw::visca::devsim_camera_name(uris_[i]);
     if (sim.empty()) continue;
     const auto cam = hw::devsim::find_visca_devsim_camera(sim);

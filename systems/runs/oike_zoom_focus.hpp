@@ -62,6 +62,7 @@ class OikeZoomFocus {
   std::array<std::string, 2> uris_;
   model::optics::LensMap map_ = model::optics::LensMap({0.0, 1.0}, {0.0}, {0.0});
   double initial_zoom_ = 0.0, initial_focus_ = 0.0;
+  hw::DriverDefaults defaults_;  ///< the run clock's (hw::driver_defaults)
 };
 
 /// Per-cycle Fig. 12 measures against a simulated world, and their summary.

@@ -114,7 +114,7 @@ class PanTiltVelocityRun final : public LoopRun {
     } catch (const std::invalid_argument& e) {
       root.fail("device", e.what());
     }
-    uri_ = hw::run_unit_uri(clock_, root, "device", uri_);
+    hw::require_simulated_pan_tilt(clock_, root, "device", uri_);
   }
 
   std::shared_ptr<const model::Diagram> diagram() const override {
@@ -127,7 +127,7 @@ class PanTiltVelocityRun final : public LoopRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-    auto device = hw::PanTiltLoopDevice::from_uri(uri_, kDevice, hw::host_limits(safety_));
+    auto device = hw::PanTiltLoopDevice::from_uri(uri_, kDevice, hw::host_limits(safety_), hw::driver_defaults(clock_));
     safety::HaltGuard halt_guard({device.get()});
     const auto clock = hw::make_run_clock(clock_, loop_.spin_margin);
     hw::join_lockstep(*clock, {device.get()}, nullptr);

@@ -43,7 +43,7 @@ std::shared_ptr<hw::sim::SimulatedWorld> zhao_world(const model::config::ConfigN
       throw std::invalid_argument(fmt::format("world camera '{}': camera '{}' is not one of 1..{} of {}", wc.name, wc.camera,
                                               head->camera_count(), w.scene_file));
     }
-    cameras.push_back({wc.name, head, zhao2011::camera_render_settings(c, number), platform_of(wc, platforms), nullptr});
+    cameras.push_back({wc.name, head, zhao2011::world_camera_render_settings(c, number), platform_of(wc, platforms), nullptr});
   }
   return std::make_shared<hw::sim::SimulatedWorld>(renderer, std::move(cameras), epoch);
 }
@@ -55,7 +55,9 @@ std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigN
   const auto truth = model::optics::LensMap::geometric_parfocal(c.zoom.min_focal_length, c.zoom.max_focal_length,
                                                                 c.focus.near_distance, c.focus.far_distance);
   const oike2007::OikeScene scene = oike2007::OikeScene::from_yaml(root.child("scene"), duration);
-  const auto renderer = std::make_shared<const model::scene::SceneRenderer>(scene.scene, c.render);
+  // The world as simulate's boundary has it: lit by world.imperfections.illumination, and each
+  // camera with its optics, response and timing (oike_system.hpp).
+  const auto renderer = std::make_shared<const model::scene::SceneRenderer>(oike2007::oike_world_scene(c, scene.scene), c.render);
   std::vector<SimCamera> cameras;
   for (const WorldCameraConfig& wc : w.cameras) {
     int i = -1;
@@ -65,7 +67,7 @@ std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigN
       throw std::invalid_argument(
           fmt::format("world camera '{}': camera '{}' is not left or right of {}", wc.name, wc.camera, w.scene_file));
     }
-    model::scene::CameraRenderSettings p = oike2007::fv_ptz_render_settings(c, i);
+    model::scene::CameraRenderSettings p = oike2007::fv_ptz_world_render_settings(c, i);
     std::shared_ptr<const hw::sim::LensStateProvider> lens;
     if (!wc.lens.empty()) {
       const auto it = lenses.find(wc.lens);
@@ -77,12 +79,42 @@ std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigN
     }
     p.zoom_focus_inputs = lens != nullptr;  // without a lens: fixed zoom and focus (see the header)
     // The world renders through the true unit (world.imperfections.calibration of the paper config).
-    cameras.push_back({wc.name, oike2007::fv_ptz_world_head(c, i), p, platform_of(wc, platforms), lens});
+    cameras.push_back({wc.name, oike2007::fv_ptz_world_head(c, i), p, platform_of(wc, platforms), lens,
+                       oike2007::fv_ptz_camera_response(c)});
   }
   return std::make_shared<hw::sim::SimulatedWorld>(renderer, std::move(cameras), epoch);
 }
 
 }  // namespace
+
+void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w,
+                             ImperfectionSystem system) {
+  const auto world = root.optional_child("world");
+  const auto imp = world ? world->optional_child("imperfections") : std::nullopt;
+  if (!imp) return;
+  constexpr const char* kDriver =
+      "is not modelled by `saccade run`: the controller reads and commands the unit through its real driver, so the "
+      "readout's resolution and delay and the command latency are those of the protocol and the link (devsim+ptu: "
+      "positions of 185.1428 arc-seconds, devsim+dynamixel: 4096 counts per revolution, devsim+visca: the camera's "
+      "position units; the simulated link's reply time), and the device simulators add none (saccade simulate models it)";
+  if (w.pan_tilt_readout.resolution > 0.0) imp->fail("pan_tilt_readout.resolution", kDriver);
+  if (w.pan_tilt_readout.delay > 0.0) imp->fail("pan_tilt_readout.delay", kDriver);
+  if (w.command_link.jitter > 0.0) imp->fail("command_link.jitter", kDriver);
+  constexpr const char* kDrive =
+      "is not modelled by `saccade run`: the device simulators' motion models (hw/devsim) have no play or dead band "
+      "(saccade simulate models it)";
+  if (w.drive.backlash > 0.0) imp->fail("drive.backlash", kDrive);
+  if (w.drive.dead_band > 0.0) imp->fail("drive.dead_band", kDrive);
+  if (system != ImperfectionSystem::kZhao2011) return;
+  constexpr const char* kZhaoLight =
+      "is not rendered for Zhao et al.'s cameras (their render blocks do not read it, docs/imperfections.md), so the "
+      "run's simulated world cannot either";
+  const auto& l = w.lighting;
+  if (l.illumination.enabled()) imp->fail("illumination", kZhaoLight);
+  if (l.auto_exposure.enabled()) imp->fail("auto_exposure", kZhaoLight);
+  if (l.white_balance.enabled()) imp->fail("white_balance", kZhaoLight);
+  if (l.optics.enabled()) imp->fail("optics", kZhaoLight);
+}
 
 WorldConfig WorldConfig::from_yaml(const model::config::ConfigNode& node) {
   WorldConfig w;

@@ -19,6 +19,14 @@
 //     simulated lens's focal length and focus (through the config's zoom: / focus: lens);
 //     without, the lens stays at the config's initial zoom and focus.
 //
+// world.imperfections of the paper config (model/imperfections/world_imperfections.hpp, read by
+// the paper's own reader) act on the run's simulated devices where they apply on the device
+// side, as in simulate: the calibration error (the true head the sim: cameras render through),
+// the camera timing (exposure-start jitter, frame latency), the illumination, the lens PSF and
+// OLPF and the cameras' auto exposure / white balance (Oike et al.; hw/sim/sim_frame_source.hpp).
+// The partner link is the controller's (its tracker block, from the `system:` config). The rest
+// is refused by check_run_imperfections (see there).
+//
 // The world's keys are read by this document's strict reader (unknown keys are errors). The
 // paper config is read by that paper's own strict parser, which names its file and key for a
 // missing or mistyped key; keys only the paper's experiment reports use are not flagged here.
@@ -34,6 +42,7 @@
 #include "hw/clock.hpp"
 #include "hw/sim/simulated_world.hpp"
 #include "model/config/yaml_config.hpp"
+#include "model/imperfections/world_imperfections.hpp"
 
 namespace saccade::systems {
 
@@ -59,6 +68,23 @@ using PlatformAngleMap = std::map<std::string, std::shared_ptr<const hw::sim::Pa
 
 /// Zoom-focus device name -> the true positions of that simulated lens.
 using LensPositionMap = std::map<std::string, std::shared_ptr<const hw::sim::LensPositionProvider>>;
+
+/// Which paper a world.imperfections section belongs to (what its simulate models).
+enum class ImperfectionSystem { kOike2007, kZhao2011 };
+
+/// Refuses what of `w` (read from paper config `root` by its paper's reader) a `saccade run`
+/// cannot model, naming the key and why (`FILE: world.imperfections.KEY: ...`):
+///   pan_tilt_readout, command_link   the controller reads and commands the unit through its
+///                                    real driver: the readout's resolution and delay and the
+///                                    command latency are the protocol's and the link's;
+///   drive                            the device simulators (hw/devsim) have no play or dead band;
+///   illumination, auto_exposure, white_balance, optics (Zhao et al.)   Zhao's render blocks do
+///                                    not render them (docs/imperfections.md), so neither can
+///                                    the run's world.
+/// A section whose values are all off passes: it is today's run.
+/// @throws model::config::ConfigError.
+void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w,
+                             ImperfectionSystem system);
 
 /// Loads the paper config and builds the world. `duration` [s] bounds tabulated trajectories
 /// (Oike et al.'s pendulum); `epoch` is the clock time at which scene time is 0.

@@ -206,6 +206,7 @@ class Zhao2011Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = zhao2011::parse_zhao2011_config(doc.root());
+      check_run_imperfections(doc.root(), system_.imperfections, ImperfectionSystem::kZhao2011);
     }
     const std::vector<std::string> camera_names(zhao2011::kCameraNames.begin(), zhao2011::kCameraNames.end());
     camera_set_ = hw::read_camera_set_config(root, camera_names, "Zhao et al.'s four heads");
@@ -216,7 +217,7 @@ class Zhao2011Run final : public LoopRun {
         uris.push_back(c.uri);
       }
       hw::require_simulated_cameras(clock_, root, names, uris);
-      pan_tilt_ = hw::run_unit_uri(clock_, root, "pan_tilt", pan_tilt_);
+      hw::require_simulated_pan_tilt(clock_, root, "pan_tilt", pan_tilt_);
     }
     if (const auto w = root.optional_child("world")) {
       world_ = WorldConfig::from_yaml(*w);
@@ -224,6 +225,7 @@ class Zhao2011Run final : public LoopRun {
       const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
       if (doc.root().get<std::string>("experiment") == "zhao2011") {
         truth_ = zhao2011::parse_zhao2011_config(doc.root());
+        check_run_imperfections(doc.root(), truth_->imperfections, ImperfectionSystem::kZhao2011);
         start_angles_ = zhao2011::start_angles(*truth_);
       }
     }
@@ -242,7 +244,7 @@ class Zhao2011Run final : public LoopRun {
     for (auto& rule : safety::SafetySupervisor::guard_rules(safety_)) loop_.guard.push_back(std::move(rule));
     // The URI is checked now (scheme, keys, position mode) so a typo fails before anything opens.
     try {
-      auto probe = hw::make_pan_tilt(pan_tilt_, kPanTiltDevice);
+      auto probe = hw::make_pan_tilt(pan_tilt_, kPanTiltDevice, std::nullopt, hw::driver_defaults(clock_));
       if (probe->mode() != hw::PanTiltMode::kPosition) root.fail("pan_tilt", "zhao2011 needs a position-mode unit (mode=position)");
       if (world_ && dynamic_cast<hw::devsim::DevsimPanTilt*>(probe.get()) == nullptr) {
         root.fail("pan_tilt", "sim: cameras need a simulated unit (devsim+dynamixel: or devsim+ptu:) to know where they look");
@@ -263,7 +265,7 @@ class Zhao2011Run final : public LoopRun {
   void run(const std::filesystem::path& out, std::optional<double> duration) const override {
     const double seconds = duration.value_or(duration_);
     const auto diagram = this->diagram();
-    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTiltDevice, hw::host_limits(safety_));
+    auto unit = hw::PanTiltLoopDevice::from_uri(pan_tilt_, kPanTiltDevice, hw::host_limits(safety_), hw::driver_defaults(clock_));
     safety::HaltGuard halt_guard({unit.get()});
     const auto clock_owner = hw::make_run_clock(clock_, loop_.spin_margin);
     hw::Clock& clock = *clock_owner;

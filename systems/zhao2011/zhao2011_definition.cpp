@@ -147,6 +147,15 @@ void add_zhao2011_actuator(model::DiagramBuilder& b, const Zhao2011Config& c, co
   }
 }
 
+model::scene::CameraRenderSettings world_camera_render_settings(const Zhao2011Config& c, int number) {
+  model::scene::CameraRenderSettings settings = camera_render_settings(c, number);
+  const auto& timing = c.imperfections.camera_timing;
+  settings.latency = timing.frame_latency;
+  settings.exposure_offset =
+      model::imperfections::exposure_offsets(timing.exposure_jitter, c.imperfections.seed, static_cast<std::uint64_t>(number));
+  return settings;
+}
+
 std::array<const model::scene::CameraRenderBlock*, 4> add_zhao2011_simulation(
     model::DiagramBuilder& b, const Zhao2011Config& c, const Zhao2011Controller& ctl,
     const std::shared_ptr<const model::scene::SceneRenderer>& renderer) {
@@ -169,11 +178,7 @@ std::array<const model::scene::CameraRenderBlock*, 4> add_zhao2011_simulation(
   std::array<const model::scene::CameraRenderBlock*, 4> cameras{};
   for (int i = 1; i <= 4; ++i) {
     const std::string name = fmt::format("camera_{}", i);
-    model::scene::CameraRenderSettings settings = camera_render_settings(c, i);
-    settings.latency = timing.frame_latency;
-    settings.exposure_offset =
-        model::imperfections::exposure_offsets(timing.exposure_jitter, c.imperfections.seed, static_cast<std::uint64_t>(i));
-    cameras[static_cast<size_t>(i - 1)] = &b.add<model::scene::CameraRenderBlock>(name, renderer, head, std::move(settings));
+    cameras[static_cast<size_t>(i - 1)] = &b.add<model::scene::CameraRenderBlock>(name, renderer, head, world_camera_render_settings(c, i));
     b.connect(pose.angles, name + ".angles");
     b.connect(pose.rates, name + ".rates");
     b.connect(name + ".frame", ctl.frame_inputs[static_cast<size_t>(i - 1)]);

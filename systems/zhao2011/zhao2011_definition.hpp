@@ -91,6 +91,10 @@ Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2
 /// The scene the simulation and the run's sim: cameras render: the flower on c.trajectory and
 /// the background, with c.render.
 [[nodiscard]] std::shared_ptr<const model::scene::SceneRenderer> scene_renderer(const Zhao2011Config& c);
+/// Camera `number`'s render settings as the world has it (the simulation's render blocks and the
+/// run's sim: cameras): camera_render_settings with world.imperfections.camera_timing (frame
+/// latency; exposure-start jitter drawn from imperfections.seed, stream `number`).
+[[nodiscard]] model::scene::CameraRenderSettings world_camera_render_settings(const Zhao2011Config& c, int number);
 
 /// Adds the simulation boundary (file comment) around `ctl` and closes the loop. Returns the
 /// four camera blocks (owned by the diagram built from `b`).

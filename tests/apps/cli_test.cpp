@@ -105,6 +105,38 @@ TEST(Cli, RunWritesLogStatsAndSummary) {
 
 // The replayed voltage equals the voltage the loop commanded: the servo is deterministic and
 // replay feeds it the same angles at the same instants.
+// A run that safe-stops keeps what it wrote: the guard trips at once (trip mode, the sine's
+// peak rate 0.4 rad x 2 pi 0.2 Hz = 0.50 rad/s at t = 0 against a 0.3 rad/s limit, a simulated
+// PTU), `saccade run` fails naming the stop, and the output folder holds run.log, log.csv,
+// loop_stats.json and summary.json with the stop reason (the record of what happened).
+TEST(Cli, SafeStoppedRunKeepsItsOutputs) {
+  const std::string config = write_config("safe_stop.yaml", R"(run: pan_tilt_velocity
+duration_s: 1.0
+device: "devsim+ptu:?timeout_ms=1000"
+status_line: false
+loop:
+  period: 0.03333333333333333
+  watchdog: {timeout: 5.0}
+pattern: {shape: sine, amplitude_rad: [0.4, 0.2], frequency_hz: [0.2, 0.3]}
+safety:
+  limit_action: trip
+  stale_timeout_s: 0.5
+  pan: {min_rad: -0.5, max_rad: 0.5, max_velocity_rad_s: 0.3, max_acceleration_rad_s2: 100.0}
+  tilt: {min_rad: -0.3, max_rad: 0.3, max_velocity_rad_s: 0.3, max_acceleration_rad_s2: 100.0}
+)");
+  const auto out = saccade::test_support::scratch_root() / "saccade_cli_test" / "safe_stop_out";
+  std::filesystem::remove_all(out);
+  const CommandResult r = run("run " + config + " --out " + out.string());
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("safe-stopped (guard)"));
+  for (const char* file : {"run.log", "log.csv", "loop_stats.json", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file << "\n" << r.output;
+  }
+  std::ifstream summary(out / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(text, HasSubstr("\"stop_reason\": \"guard\""));
+}
+
 TEST(Cli, ReplayReproducesTheLoggedCommands) {
   const auto out = saccade::test_support::scratch_root() / "saccade_cli_replay";
   const std::string config = std::string(SACCADE_SOURCE_DIR) + "/configs/run/pan_step_sim.yaml";

@@ -2,7 +2,8 @@
 // pinhole model puts it (by hand: p_C = R_y(pan)^T p_W, u = fx x/z + cx, v = fy y/z + cy);
 // the frame follows a devsim Dynamixel servo moved through the real driver (devsim+dynamixel);
 // frames are paced by the clock with newest-frame semantics and stamped t0 + n / fps; a
-// missing camera is named; start/stop joins the render thread (run under ASan by the lead).
+// missing camera is named; start/stop joins the render thread (run under ASan by the lead); a
+// frame latency (world.imperfections) delivers in lockstep the frame exposed L earlier.
 #include "hw/sim/sim_frame_source.hpp"
 
 #include <gtest/gtest.h>
@@ -276,6 +277,69 @@ TEST(SimFrameSource, LockstepHandsOutEveryFrameSeenFromTheUnitsAngleAtItsInstant
   EXPECT_EQ(src.frames_rendered(), 7u);
   EXPECT_TRUE(src.deactivate().ok());
   EXPECT_TRUE(unit->deactivate().ok());
+}
+
+// A platform whose pan is a known function of the clock's time, pan(t) = kPan0 + kPanRate t,
+// reported with zero rate (so the render block holds the pose over the exposure).
+class ClockDrivenPan final : public PanTiltAngleProvider {
+ public:
+  static constexpr double kPan0 = 0.05, kPanRate = 1.0;  // rad, rad/s
+  explicit ClockDrivenPan(const TimeSource& clock) : clock_(clock) {}
+  [[nodiscard]] PlatformAngles angles() const override { return {pan_at(clock_.now()), 0.0, 0.0, 0.0}; }
+  [[nodiscard]] static double pan_at(Nanoseconds t) { return kPan0 + kPanRate * to_seconds(t); }
+
+ private:
+  const TimeSource& clock_;
+};
+
+// world.imperfections.camera_timing.frame_latency on a sim: camera, in lockstep: with
+// L = 2 frame periods the frame delivered at t_k (stamped t_k, sequence k) shows the target
+// through the platform's pan at t_{max(k - 2, 0)} (the unit stood still before the run), i.e.
+// 2 px per frame behind the pan at t_k (fx 200 px x 0.01 rad per frame); without it, at t_k.
+// Expected pixels by hand: expected_pixel(pan) (the pinhole model, file comment).
+TEST(SimFrameSource, FrameLatencyDeliversTheFrameExposedLEarlierInLockstep) {
+  for (const int latency_frames : {0, 2}) {
+    LockstepClock clock;
+    auto platform = std::make_shared<ClockDrivenPan>(clock);
+    scene::CameraRenderSettings settings = render_settings();
+    settings.latency = latency_frames / kFps;
+    auto world = std::make_shared<SimulatedWorld>(sphere_renderer(), std::vector<SimCamera>{{"cam1", one_camera_head(), settings, platform}});
+    SimFrameSource src("cam1", world, "cam1", clock);
+    clock.add_participant(src);
+    ASSERT_TRUE(src.configure().ok());
+    ASSERT_TRUE(src.activate().ok());
+    for (int k = 0; k <= 5; ++k) {
+      const Nanoseconds t_k{k * 10'000'000LL};  // 1 / kFps
+      clock.sleep_until(t_k);
+      camera::Frame f;
+      ASSERT_TRUE(src.read(f).ok()) << "frame " << k;
+      EXPECT_EQ(f.sequence, static_cast<std::uint64_t>(k));
+      EXPECT_EQ(f.time, t_k) << "stamped when it is delivered";
+      const Nanoseconds exposed{std::max(k - latency_frames, 0) * 10'000'000LL};
+      const Eigen::Vector2d c = centroid(f.image), e = expected_pixel(ClockDrivenPan::pan_at(exposed));
+      EXPECT_NEAR(c.x(), e.x(), 0.15) << "latency " << latency_frames << ", frame " << k;
+      EXPECT_NEAR(c.y(), e.y(), 0.15) << "latency " << latency_frames << ", frame " << k;
+      if (latency_frames > 0 && k >= latency_frames) {
+        EXPECT_GT(std::abs(c.x() - expected_pixel(ClockDrivenPan::pan_at(t_k)).x()), 3.0) << "not the frame of t_k";
+      }
+    }
+    EXPECT_TRUE(src.deactivate().ok());
+  }
+}
+
+TEST(SimulatedWorld, AGainsInputNeedsTheCamerasAutoExposure) {
+  scene::CameraRenderSettings settings = render_settings();
+  settings.gains_input = true;
+  auto platform = std::make_shared<FixedAngles>();
+  EXPECT_THROW(SimulatedWorld(sphere_renderer(), {{"cam1", one_camera_head(), settings, platform}}), std::invalid_argument);
+  model::imperfections::CameraAutoExposureParams ae;
+  ae.period = 1.0 / kFps;
+  ae.width = kWidth;
+  ae.height = kHeight;
+  ae.exposure_time_constant = 0.1;
+  EXPECT_NO_THROW(SimulatedWorld(sphere_renderer(), {{"cam1", one_camera_head(), settings, platform, nullptr, ae}}));
+  EXPECT_THROW(SimulatedWorld(sphere_renderer(), {{"cam1", one_camera_head(), render_settings(), platform, nullptr, ae}}),
+               std::invalid_argument);
 }
 
 TEST(SimFrameSource, UnknownCameraIsNamedAtConfigure) {

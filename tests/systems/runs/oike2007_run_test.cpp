@@ -82,7 +82,7 @@ void run_simulated(const std::filesystem::path& dir, hw::RunClock clock) {
   // Likewise 1 s instead of the driver's 100 ms for a PTU reply on the wall clock: on a loaded
   // 2-core machine the simulator's thread can be descheduled that long, and a
   // resynchronisation that misses too is a lost link (seen under ctest -j2 beside the
-  // renderers). In lockstep the run gives devsim units its settle timeout (hw::run_unit_uri).
+  // renderers). In lockstep the run gives devsim units its settle timeout (hw::driver_defaults).
   if (clock == hw::RunClock::kWall) {
     text = std::regex_replace(text, std::regex("devsim\\+ptu:\\?accel=10\""), "devsim+ptu:?accel=10&timeout_ms=1000\"");
     ASSERT_NE(text.find("timeout_ms=1000"), std::string::npos);

@@ -153,12 +153,21 @@ TEST(Oike2007ViscaRun, LockstepRunIsAFunctionOfItsConfigOnBothTransports) {
 }
 
 // The wall clock still runs the VISCA system end to end. Only what does not depend on the
-// machine's load is asserted: the run completes, and the left lens (no zoom control) holds 12 mm.
+// machine's load is asserted: the run completes, it writes Fig. 12's measures under the keys the
+// lockstep run (and simulate) writes, and the left lens (no zoom control) holds 12 mm. (The
+// values themselves depend on the load: docs/oike-hardware-run.md, "Wall clock".)
 TEST(Oike2007ViscaRun, WallClockRunCompletes) {
   const auto dir = testing::scratch_dir("oike2007_visca_wall");
   const auto f = run_visca_sim(dir, hw::RunClock::kWall, false, 1.0);
   ASSERT_TRUE(f.contains("lens_truth")) << f.dump();
   EXPECT_NEAR(f["lens_truth"]["focal_length_m"]["left"]["last"].get<double>(), 0.012, 0.012 * 2e-3);
+  for (const char* measure : {"size_px", "blur_px"}) {
+    for (const char* side : {"left", "right"}) {
+      for (const char* stat : {"first", "last", "min", "max"}) {
+        EXPECT_TRUE(f[measure][side][stat].is_number()) << measure << "." << side << "." << stat << " in " << f.dump();
+      }
+    }
+  }
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 

@@ -112,7 +112,7 @@ Comparison compare(const std::filesystem::path& dir) {
   EXPECT_EQ(out.run["camera_set"]["reads_with_stale_frames"].get<int>(), 0);
   EXPECT_EQ(out.run["stop_reason"], "completed");
   // In lockstep no reply is late (the world waits): a reading lost to a wall-clock timeout would
-  // make the run depend on the machine's load (hw::run_unit_uri).
+  // make the run depend on the machine's load (hw::driver_defaults).
   const auto stats = nlohmann::json::parse(testing::read_text(dir / "loop_stats.json"));
   EXPECT_EQ(stats["device_errors"], 0);
   // What rendering cost: four cameras at 500 Hz are due 2000 frames a second, and in lockstep

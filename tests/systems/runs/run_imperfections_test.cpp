@@ -1,0 +1,110 @@
+// world.imperfections on `saccade run`'s simulated world (systems/runs/simulated_world_config.hpp):
+// a section with every imperfection off is today's run, bit for bit (lockstep, the same log.csv
+// and summary figures as without the section); what the run path cannot model is refused when
+// the config is read, naming the paper config, the key and why. The camera side's effect against
+// a hand calculation is tested on the sim: camera itself (SimFrameSource.FrameLatency...).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "model/config/yaml_config.hpp"
+#include "systems/runs/loop_run.hpp"
+#include "run_test_support.hpp"
+
+namespace saccade::systems {
+namespace {
+
+const std::string kSrc = std::string(SACCADE_SOURCE_DIR);
+
+// The shipped configs/hw/oike2007_sim.yaml on a copy of pendulum.yaml with cheap renders (as in
+// LockstepRun.SameConfigSameRunTwice) and `imperfections` appended as its world: section.
+std::filesystem::path oike_run(const std::filesystem::path& dir, const std::string& imperfections) {
+  std::filesystem::create_directories(dir);
+  std::string world = testing::read_text(kSrc + "/configs/oike2007/pendulum.yaml");
+  world = std::regex_replace(world, std::regex("render:\\n(  quality: [^\\n]*\\n)?  max_subsamples: 8\\n  subsample_pixels: 2.0\\n"),
+                             "render:\n  max_subsamples: 1\n  motion_blur: false\n  defocus: false\n");
+  EXPECT_NE(world.find("motion_blur: false"), std::string::npos);
+  if (!imperfections.empty()) world += "world:\n  imperfections:\n" + imperfections;
+  std::ofstream(dir / "pendulum.yaml") << world;
+  const std::string text = std::regex_replace(testing::shipped_hw_config("oike2007_sim.yaml"),
+                                              std::regex(kSrc + "/configs/oike2007/pendulum.yaml"), (dir / "pendulum.yaml").string());
+  std::ofstream(dir / "run.yaml") << text;
+  return dir / "run.yaml";
+}
+
+std::string refusal(const std::filesystem::path& run) {
+  try {
+    (void)load_loop_run(run.string(), hw::RunClock::kLockstep);
+  } catch (const model::config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunImperfections, AllOffIsTodaysRunBitForBit) {
+  const auto dir = testing::scratch_dir("run_imperfections_off");
+  const std::string all_off =
+      "    seed: 7\n"
+      "    calibration: {focal_length: 0.0, principal_point: 0.0, rotation: 0.0, centre: 0.0}\n"
+      "    pan_tilt_readout: {resolution: 0.0, delay: 0.0}\n"
+      "    command_link: {jitter: 0.0}\n"
+      "    partner_link: {delay: 0.0}\n"
+      "    drive: {backlash: 0.0, dead_band: 0.0}\n"
+      "    camera_timing: {exposure_jitter: 0.0, frame_latency: 0.0}\n"
+      "    optics: {psf_sigma: 0.0, olpf_separation: 0.0}\n"
+      "    auto_exposure: {time_constant: 0.0}\n"
+      "    white_balance: {time_constant: 0.0}\n";
+  const auto today = oike_run(dir / "today", ""), off = oike_run(dir / "off", all_off);
+  load_loop_run(today.string(), hw::RunClock::kLockstep)->run(dir / "today", 0.4);
+  load_loop_run(off.string(), hw::RunClock::kLockstep)->run(dir / "off", 0.4);
+  const std::string a = testing::read_text(dir / "today" / "log.csv"), b = testing::read_text(dir / "off" / "log.csv");
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  const auto sa = nlohmann::json::parse(testing::read_text(dir / "today" / "summary.json"));
+  const auto sb = nlohmann::json::parse(testing::read_text(dir / "off" / "summary.json"));
+  for (const char* key : {"table1", "table2", "ground_truth", "cycles_both_tracking"}) EXPECT_EQ(sa[key], sb[key]) << key;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RunImperfections, WhatTheRunCannotModelIsRefusedNamingTheKeyAndWhy) {
+  const auto dir = testing::scratch_dir("run_imperfections_refused");
+  const std::pair<const char*, const char*> cases[] = {
+      {"    pan_tilt_readout: {resolution: 8.976e-4}\n", "world.imperfections.pan_tilt_readout.resolution: is not modelled by `saccade run`: the controller reads and commands the unit through its real driver"},
+      {"    pan_tilt_readout: {delay: 0.01}\n", "world.imperfections.pan_tilt_readout.delay: is not modelled by `saccade run`"},
+      {"    command_link: {jitter: 0.01}\n", "world.imperfections.command_link.jitter: is not modelled by `saccade run`"},
+      {"    drive: {backlash: 8.976e-4}\n", "world.imperfections.drive.backlash: is not modelled by `saccade run`: the device simulators' motion models (hw/devsim) have no play or dead band"},
+      {"    drive: {dead_band: 4.488e-4}\n", "world.imperfections.drive.dead_band: is not modelled by `saccade run`"},
+  };
+  int i = 0;
+  for (const auto& [section, message] : cases) {
+    const auto run = oike_run(dir / std::to_string(i++), section);
+    const std::string e = refusal(run);
+    EXPECT_NE(e.find("pendulum.yaml: " + std::string(message)), std::string::npos) << e;
+  }
+  // What the run models passes (the camera side; the partner link is the controller's).
+  EXPECT_EQ(refusal(oike_run(dir / "camera", "    camera_timing: {exposure_jitter: 3.18e-5, frame_latency: 0.0333333333333333333}\n"
+                                             "    optics: {psf_sigma: 3.0e-6}\n    partner_link: {delay: 0.03}\n")),
+            "");
+  std::filesystem::remove_all(dir);
+}
+
+// Zhao et al.'s render blocks do not render the lighting keys, so its run's world refuses them.
+TEST(RunImperfections, ZhaoRefusesTheLightingItsCamerasDoNotRender) {
+  const auto dir = testing::scratch_dir("run_imperfections_zhao");
+  std::string scene = testing::read_text(kSrc + "/configs/zhao2011/rotation.yaml");
+  scene = std::regex_replace(scene, std::regex("file: camera_head\\.yaml"), "file: " + kSrc + "/configs/zhao2011/camera_head.yaml");
+  std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    optics: {psf_sigma: 3.0e-6}\n";
+  const std::string run = std::regex_replace(testing::shipped_hw_config("zhao2011_sim.yaml"),
+                                             std::regex(kSrc + "/configs/zhao2011/rotation\\.yaml"), (dir / "rotation.yaml").string());
+  std::ofstream(dir / "run.yaml") << run;
+  const std::string e = refusal(dir / "run.yaml");
+  EXPECT_NE(e.find("rotation.yaml: world.imperfections.optics: is not rendered for Zhao et al.'s cameras"), std::string::npos) << e;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace saccade::systems
