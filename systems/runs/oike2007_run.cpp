@@ -19,7 +19,10 @@
 //                                            boxes; required without `world:`, derived from
 //                                            the world (the target at t = 0) with it
 //   world: {...}                             only for sim: cameras (simulated_world_config.hpp);
-//                                            platforms ptu_left / ptu_right, both devsim+ptu:
+//                                            platforms ptu_left / ptu_right, both devsim+ptu:;
+//                                            the paper config's world.imperfections act on the
+//                                            simulated devices where they apply, the rest is
+//                                            refused naming the key (check_run_imperfections)
 //   status_line: true
 //   loop: {...}                              hw/loop_config.hpp (period = 1 / frame_rate)
 //   safety: {limit_action, stale_timeout_s, reaction_time_s, stall_time_s, stall_min_rate_rad_s,
