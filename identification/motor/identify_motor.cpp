@@ -98,15 +98,6 @@ std::vector<MotorParameter> default_free(MotorInputKind kind) {
   return {MotorParameter::kInertia, MotorParameter::kViscousFriction, MotorParameter::kCoulombFriction};
 }
 
-double rms_about_mean(const std::vector<double>& y) {
-  double mean = 0.0;
-  for (double v : y) mean += v;
-  mean /= static_cast<double>(y.size());
-  double s = 0.0;
-  for (double v : y) s += (v - mean) * (v - mean);
-  return std::sqrt(s / static_cast<double>(y.size()));
-}
-
 std::string signed_list(const Eigen::VectorXd& v, const std::vector<MotorParameter>& free) {
   std::string out;
   for (Eigen::Index j = 0; j < v.size(); ++j) {
@@ -431,20 +422,9 @@ MotorIdentificationResult identify_motor(const MotorIdentificationRequest& reque
   // Channel fits at the estimate.
   const auto& r = cache.at(theta.data(), false);
   for (const auto& c : channels) {
-    ChannelFit f;
-    f.name = c.name;
-    f.unit = c.unit;
-    f.measured = *c.measured;
-    f.noise_std = c.sigma;
-    f.noise_estimated = !c.given_std;
-    double ssr = 0.0;
-    for (size_t k = 0; k < n; ++k) {
-      f.simulated.push_back(r.x(static_cast<Eigen::Index>(k), c.state) + (c.state == 1 ? offset : 0.0));
-      ssr += std::pow(f.measured[k] - f.simulated[k], 2);
-    }
-    f.rms_residual = std::sqrt(ssr / static_cast<double>(n));
-    const double spread = rms_about_mean(f.measured);
-    f.nrmse = spread > 0.0 ? f.rms_residual / spread : kNaN;
+    std::vector<double> simulated;
+    for (size_t k = 0; k < n; ++k) simulated.push_back(r.x(static_cast<Eigen::Index>(k), c.state) + (c.state == 1 ? offset : 0.0));
+    ChannelFit f = make_channel_fit(c.name, c.unit, *c.measured, std::move(simulated), c.sigma, !c.given_std);
     result.channels.push_back(std::move(f));
   }
   check_result_plausible(result);

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "identification/channel_fit.hpp"
 #include "identification/motor/motor_log.hpp"
 #include "identification/motor/motor_parameters.hpp"
 #include "model/plants/dc_motor.hpp"
@@ -70,17 +71,8 @@ struct ParameterEstimate {
   bool identifiable = true;
 };
 
-/// One fitted channel.
-struct ChannelFit {
-  std::string name;  ///< "angle", "current", "velocity"
-  std::string unit;
-  std::vector<double> measured;
-  std::vector<double> simulated;  ///< at the estimate (angle includes the offset)
-  double noise_std = 0.0;         ///< sigma_c used as the residual scale
-  bool noise_estimated = true;
-  double rms_residual = 0.0;
-  double nrmse = 0.0;  ///< ||y - yhat|| / ||y - mean(y)||
-};
+/// One fitted channel: "angle", "current", "velocity".
+using identification::ChannelFit;
 
 struct SolverReport {
   int iterations = 0;  ///< both passes

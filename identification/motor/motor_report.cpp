@@ -6,8 +6,6 @@
 #include <cmath>
 
 #include "identification/covariance_file.hpp"
-#include "model/config/yaml_config.hpp"
-#include "model/io/atomic_output.hpp"
 #include "model/io/gnuplot.hpp"
 
 namespace saccade::identification::motor {
@@ -209,29 +207,17 @@ std::string motor_report_markdown(const MotorIdentificationResult& r) {
 std::string write_motor_identification(const MotorIdentificationResult& r, const std::filesystem::path& params_yaml,
                                        const std::optional<std::filesystem::path>& report_dir,
                                        const std::optional<std::filesystem::path>& covariance_yaml) {
-  const std::string params_text = motor_params_yaml(r);
-  const std::string covariance_text = covariance_yaml ? motor_covariance_yaml(r) : std::string();
-  // Never write a file the loader rejects: read the text back as DcMotorParams::load_file would.
-  try {
-    const auto doc = model::config::ConfigDocument::load_string(params_text, params_yaml.string());
-    (void)model::plants::DcMotorParams::from_yaml(doc.root());
-    doc.check_all_used();
-  } catch (const model::config::ConfigError& e) {
-    throw std::runtime_error(fmt::format("not writing {}: the identified parameters would not load: {}", params_yaml.string(), e.what()));
-  }
-  std::vector<std::pair<std::filesystem::path, std::string>> files = {{params_yaml, params_text}};
-  if (covariance_yaml) {
-    check_covariance_file_loads(covariance_text, *covariance_yaml);
-    files.emplace_back(*covariance_yaml, covariance_text);
-  }
+  IdentificationOutputs out;
+  out.params_file = params_yaml;
+  out.params_text = motor_params_yaml(r);
+  out.load_params = [](const model::config::ConfigNode& root) { (void)model::plants::DcMotorParams::from_yaml(root); };
+  if (covariance_yaml) out.covariance.emplace(*covariance_yaml, motor_covariance_yaml(r));
   if (report_dir) {
-    std::error_code ec;
-    std::filesystem::create_directories(*report_dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("cannot create report folder '{}': {}", report_dir->string(), ec.message()));
-    files.emplace_back(*report_dir / "report.json", motor_report_json(r).dump(2) + "\n");
-    files.emplace_back(*report_dir / "report.md", motor_report_markdown(r));
+    out.folder = *report_dir;
+    out.more.emplace_back(*report_dir / "report.json", motor_report_json(r).dump(2) + "\n");
+    out.more.emplace_back(*report_dir / "report.md", motor_report_markdown(r));
   }
-  model::io::write_files_atomically(files);
+  write_identification_outputs(out);
   if (!report_dir) return {};
 
   model::io::Figure fit{"Motor identification: measured and simulated", {}, 1000, 0};

@@ -226,9 +226,7 @@ PtuIdentificationResult identify_ptu(const PtuIdentificationRequest& request) {
   responses(angle, rate, &peak_gap);
   result.peak_acceleration = peak_gap / p[0];
   for (const auto& c : channels) {
-    PtuChannelFit f{c.name, c.unit, *c.measured, c.angle ? angle : rate, c.sigma, !c.given_std, 0.0};
-    f.rms_residual = rms(f.measured, f.simulated);
-    result.channels.push_back(std::move(f));
+    result.channels.push_back(make_channel_fit(c.name, c.unit, *c.measured, c.angle ? angle : rate, c.sigma, !c.given_std));
   }
   if (result.peak_acceleration > guess.max_acceleration) {
     throw std::invalid_argument(fmt::format(

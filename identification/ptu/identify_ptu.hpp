@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "identification/channel_fit.hpp"
 #include "identification/ptu/ptu_log.hpp"
 #include "model/plants/ptu_velocity_unit.hpp"
 
@@ -51,16 +52,6 @@ struct PtuIdentificationRequest {
   PtuIdentificationOptions options;
 };
 
-/// One fitted channel.
-struct PtuChannelFit {
-  std::string name;  ///< "angle", "rate"
-  std::string unit;
-  std::vector<double> measured;
-  std::vector<double> simulated;  ///< at the estimate (angle includes the offset)
-  double noise_std = 0.0;         ///< sigma_c used as the residual scale
-  bool noise_estimated = true;
-  double rms_residual = 0.0;
-};
 
 struct PtuIdentificationResult {
   std::string source;
@@ -74,7 +65,7 @@ struct PtuIdentificationResult {
   double peak_acceleration = 0.0;
   int command_steps = 0;             ///< changes of the command in the log
   model::plants::PtuVelocityUnitParams params;  ///< initial with tau and L (rounded to delay_step) estimated
-  std::vector<PtuChannelFit> channels;
+  std::vector<ChannelFit> channels;  ///< "angle", "rate"
   int iterations = 0;
   bool converged = false;
   std::string termination;

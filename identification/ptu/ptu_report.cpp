@@ -6,8 +6,6 @@
 #include <cmath>
 
 #include "identification/covariance_file.hpp"
-#include "model/config/yaml_config.hpp"
-#include "model/io/atomic_output.hpp"
 
 namespace saccade::identification::ptu {
 
@@ -61,22 +59,12 @@ std::string ptu_covariance_yaml(const PtuIdentificationResult& r, const std::str
 
 void write_ptu_identification(const PtuIdentificationResult& r, const std::filesystem::path& params_yaml,
                               const std::optional<std::filesystem::path>& covariance_yaml, const std::string& command) {
-  const std::string params_text = ptu_params_yaml(r);
-  const std::string covariance_text = covariance_yaml ? ptu_covariance_yaml(r, command) : std::string();
-  // Never write a file its loader rejects: read each text back as the loader would.
-  try {
-    const auto doc = model::config::ConfigDocument::load_string(params_text, params_yaml.string());
-    (void)model::plants::PtuVelocityUnitParams::from_yaml(doc.root());
-    doc.check_all_used();
-  } catch (const model::config::ConfigError& e) {
-    throw std::runtime_error(fmt::format("not writing {}: the identified parameters would not load: {}", params_yaml.string(), e.what()));
-  }
-  std::vector<std::pair<std::filesystem::path, std::string>> files = {{params_yaml, params_text}};
-  if (covariance_yaml) {
-    check_covariance_file_loads(covariance_text, *covariance_yaml);
-    files.emplace_back(*covariance_yaml, covariance_text);
-  }
-  model::io::write_files_atomically(files);
+  IdentificationOutputs out;
+  out.params_file = params_yaml;
+  out.params_text = ptu_params_yaml(r);
+  out.load_params = [](const model::config::ConfigNode& root) { (void)model::plants::PtuVelocityUnitParams::from_yaml(root); };
+  if (covariance_yaml) out.covariance.emplace(*covariance_yaml, ptu_covariance_yaml(r, command));
+  write_identification_outputs(out);
 }
 
 }  // namespace saccade::identification::ptu

@@ -87,7 +87,7 @@ TEST(MotorLog, UnreadableFileIsNamed) {
 
 TEST(MotorLog, BadFieldsAreLocated) {
   const auto bad_number = write_temp("bad_number.csv", "t,voltage,angle\n" + rows(3) + "0.5,abc,0.1\n");
-  EXPECT_THAT(load_error(bad_number), AllOf(HasSubstr("line 5"), HasSubstr("column voltage: 'abc' is not a finite number"), HasSubstr("'abc'")));
+  EXPECT_THAT(load_error(bad_number), AllOf(HasSubstr("line 5"), HasSubstr("column voltage: must be a number, got 'abc'"), HasSubstr("'abc'")));
   const auto short_row = write_temp("short_row.csv", "t,voltage,angle\n" + rows(2) + "0.5,1\n");
   EXPECT_THAT(load_error(short_row), AllOf(HasSubstr("line 4"), HasSubstr("has 2 fields, the header has 3")));
   const auto not_increasing = write_temp("time.csv", "t,voltage,angle\n" + rows(3) + "0.001,1,0\n");
