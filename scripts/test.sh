@@ -43,7 +43,7 @@ fi
 
 # ---- sanitizer stage ------------------------------------------------------------------------
 # Reserve for the instrumented suite (measured ~6 min on 2 cores) and the fuzz stage; the
-# instrumented suite stops early enough to leave the fuzz stage (12 targets x 20 s) its time.
+# instrumented suite stops early enough to leave the fuzz stage (14 targets x 20 s) its time.
 suite_reserve=900
 fuzz_reserve=420
 if [ "${SACCADE_SKIP_FUZZ:-0}" = "1" ]; then fuzz_reserve=120; fi
