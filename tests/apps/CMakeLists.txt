@@ -4,10 +4,7 @@ if(sources AND TARGET saccade)
   add_executable(saccade_apps_tests ${sources})
   # saccade::identification writes the rendered hand-eye dataset the CLI test runs on.
   target_link_libraries(saccade_apps_tests PRIVATE GTest::gtest GTest::gtest_main saccade_warnings saccade::identification)
-  target_compile_definitions(saccade_apps_tests PRIVATE
-    SACCADE_CLI="$<TARGET_FILE:saccade>"
-    SACCADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_include_directories(saccade_apps_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  saccade_test_paths(saccade_apps_tests)
   add_dependencies(saccade_apps_tests saccade)
   gtest_discover_tests(saccade_apps_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
     PROPERTIES LABELS apps)
