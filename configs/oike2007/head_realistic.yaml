@@ -116,9 +116,10 @@ world:
       dead_band: 4.488e-4   # rad/s: speeds go to the unit in whole positions/s; below half of one it stands
     camera_timing:
       exposure_jitter: 3.18e-5  # s: +-half an NTSC line (63.6 us): exposure start on the line clock
-      # One frame (0.0333333333333333333 s, the frame grabber's transfer of the two fields) is the
-      # realistic value, as in pendulum_realistic.yaml, but with it this controller loses the head
-      # (central third 0.175): it takes each frame as exposed at its stamp and has no latency
-      # parameter (docs/imperfections.md, "The head walk is lost with a frame of latency"). The
-      # walk is measured without it until the controller compensates its camera latency.
-      frame_latency: 0.0
+      frame_latency: 0.0333333333333333333  # s: one frame, the frame grabber's transfer of the two fields
+
+# The controller's side of the camera latency, as a lab configures it for its grabber (the
+# nominal value; the world's truth is camera_timing.frame_latency above). Without it this
+# controller loses the head (central third 0.175): docs/oike2007.md, "A frame of camera latency".
+controller:
+  frame_latency: 0.0333333333333333333  # s: each frame is taken as exposed this long before it arrived

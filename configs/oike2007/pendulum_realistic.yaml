@@ -119,3 +119,9 @@ world:
     camera_timing:
       exposure_jitter: 3.18e-5  # s: +-half an NTSC line (63.6 us): exposure start on the line clock
       frame_latency: 0.0333333333333333333  # s: one frame, the frame grabber's transfer of the two fields
+
+# The controller's side of the camera latency, as a lab configures it for its grabber (the
+# nominal value; the world's truth is camera_timing.frame_latency above): docs/oike2007.md,
+# "A frame of camera latency".
+controller:
+  frame_latency: 0.0333333333333333333  # s: each frame is taken as exposed this long before it arrived

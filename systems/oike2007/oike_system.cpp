@@ -8,6 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "controllers/late_frame_offset.hpp"
+#include "estimation/exposure_angle_history.hpp"
 #include "estimation/exposure_state.hpp"
 #include "estimation/fixed_threshold_tracker_block.hpp"
 #include "model/config/input_limits.hpp"
@@ -149,6 +151,13 @@ OikeSystemConfig OikeSystemConfig::from_yaml(const ConfigNode& root) {
   }
   if (const auto lt = root.optional_child("lost_target")) c.lost_target = controllers::TargetLossParams::from_yaml(*lt, c.lost_target);
   c.imperfections = model::imperfections::WorldImperfections::from_root(root);
+  if (const auto ctl = root.optional_child("controller")) {
+    c.camera_latency.frame_latency = ctl->get_or_in("frame_latency", 0.0, 0.0, 1.0);
+    c.camera_latency.predictor = ctl->get_or("latency_predictor", false);
+    if (c.camera_latency.predictor && !(c.camera_latency.frame_latency > 0.0)) {
+      ctl->fail("latency_predictor", "needs controller.frame_latency > 0");
+    }
+  }
   if (const auto f = root.optional_child("fixed_threshold_tracker")) {
     estimation::FixedThresholdParams p;
     p.inner_fraction = f->get_or_in("inner_fraction", p.inner_fraction, 0.0, 1.0, model::config::Bound::kExclusive);
@@ -349,6 +358,23 @@ OikeControllerPorts add_oike_controller(model::DiagramBuilder& b, const OikeSyst
     const std::string s = side[i];
     const auto& geo = tp.cameras[static_cast<size_t>(i)];
     b.add<controllers::TargetAngleOffset>("angle_" + s, geo.intrinsics(), geo.reference_focal_length);
+    if (const double L = c.camera_latency.frame_latency; L > 0.0) {
+      // A known camera latency: the frame was exposed over [t - L - e, t - L]. The tracker's
+      // epipolar line and triangulation take the unit's angles at the exposure's end (as they
+      // take them at t without latency), s the target's direction at its middle (the blurred
+      // centroid's instant, as v_cam's exposure angles), about the angles v_cam refers to.
+      estimation::ExposureAngleHistoryParams hp;
+      hp.period = c.pan_pid.period;
+      hp.offset = c.pan_pid.offset;
+      hp.ages = {L, L + 0.5 * c.camera.exposure};
+      b.add<estimation::ExposureAngleHistory>("frame_angles_" + s, hp);
+      controllers::LateFrameOffsetParams op;
+      op.R_HC = geo.unit->camera(geo.camera_number).R_HC;
+      op.period = c.pan_pid.period;
+      op.offset = c.pan_pid.offset;
+      op.predictor_horizon = c.camera_latency.predictor ? L : 0.0;
+      b.add<controllers::LateFrameOffset>("late_offset_" + s, op);
+    }
     b.add<controllers::OikePidAxis>("pid_" + s + "_pan", c.pan_pid);
     b.add<controllers::OikePidAxis>("pid_" + s + "_tilt", c.tilt_pid);
     b.add<Mux2>("mux_" + s, "rad/s");
@@ -371,12 +397,24 @@ OikeControllerPorts add_oike_controller(model::DiagramBuilder& b, const OikeSyst
     const std::string s = side[i];
     auto& p = ports.cameras[static_cast<size_t>(i)];
     p.frame = "tracker.frame_" + s;
-    p.angles = {"tracker.angles_" + s, "lost_target_" + s + ".angles"};
     p.focal_length = {"tracker.focal_length_" + s, "angle_" + s + ".focal_length"};
     b.connect("tracker.centre_" + s, "angle_" + s + ".centre");
+    std::string s_port = "angle_" + s + ".s";
+    if (c.camera_latency.frame_latency > 0.0) {
+      const std::string history = "frame_angles_" + s, late = "late_offset_" + s;
+      p.angles = {history + ".angle", "lost_target_" + s + ".angles"};
+      p.unit_rates = {history + ".rate"};
+      p.reference_angles = {late + ".reference"};
+      b.connect(history + ".angles_0", "tracker.angles_" + s);
+      b.connect(history + ".angles_1", late + ".exposure");
+      b.connect(s_port, late + ".s_image");
+      s_port = late + ".s";
+    } else {
+      p.angles = {"tracker.angles_" + s, "lost_target_" + s + ".angles"};
+    }
     for (const char* axis : {"pan", "tilt"}) {
       const std::string pid = "pid_" + s + "_" + axis;
-      b.connect("angle_" + s + ".s", pid + ".s");
+      b.connect(s_port, pid + ".s");
       p.rates.push_back(pid + ".v_cam");
     }
     b.connect("pid_" + s + "_pan.v_u", "mux_" + s + ".a");
@@ -501,6 +539,8 @@ void connect_oike_plants(model::DiagramBuilder& b, const OikeSystemConfig& c, co
   b.connect("exposure_time_" + s + ".y", "exposure_rate_" + s + ".stamp");
   b.connect("ptu_" + s + ".rates", "exposure_rate_" + s + ".rate");
   for (const auto& to : p.rates) b.connect("exposure_rate_" + s + ".v_cam", to);
+  for (const auto& to : p.unit_rates) b.connect("ptu_" + s + ".rates", to);
+  for (const auto& to : p.reference_angles) b.connect("exposure_angles_" + s + ".angles", to);
   b.connect(p.rate_command, "ptu_" + s + "_delay.u");
   b.connect(p.focal_length_command, "zoom_" + s + ".focal_length_command");
   b.connect(p.focus_command, "focus_" + s + ".focus_command");

@@ -93,6 +93,21 @@ struct OikeSystemConfig {
   /// K-means tracker and driving nothing (the comparison of Oike et al. Sec. 3). Keys
   /// inner_fraction, percentile, margin, search_scale, min_pixels.
   std::optional<estimation::FixedThresholdParams> fixed_threshold;
+  /// `controller:` what the controller knows of its cameras' timing, as a lab configures it on
+  /// hardware (the world's truth is world.imperfections.camera_timing.frame_latency).
+  /// docs/oike2007.md, "A frame of camera latency".
+  struct CameraLatencyModel {
+    /// `frame_latency` [s], in [0, 1]: the frame grabber's known latency L, the time from an
+    /// exposure's end to the frame's arrival. 0 (default): each frame is taken as exposed at
+    /// its arrival, the diagram of before this key. > 0: the tracker's epipolar line and
+    /// triangulation use the unit's angles at t - L, eq. (16)'s s the target's direction at the
+    /// exposure (t - L - e/2) about the unit's angles v_cam refers to (ExposureAngleHistory,
+    /// LateFrameOffset).
+    double frame_latency = 0.0;
+    /// `latency_predictor` (default false): extrapolate the target's direction over L by its
+    /// mean rate over the last frame (LateFrameOffset's predictor). Needs frame_latency > 0.
+    bool predictor = false;
+  } camera_latency;
 
   /// The sensor noise of run r of an experiment (`runs:`): camera i's noise stream is 2 r + i
   /// (CameraRenderSettings::noise_stream). Not a config key; 0 for a single run.
@@ -167,6 +182,11 @@ struct OikeControllerPorts {
     std::vector<std::string> angles;        ///< PTU (pan, tilt) [rad] at the exposure
     std::vector<std::string> rates;         ///< PTU (pan, tilt) rates [rad/s], v_cam of eq. (14)
     std::vector<std::string> focal_length;  ///< current focal length [m] (1)
+    /// With controller.frame_latency > 0 only (else empty): the unit's measured (pan, tilt)
+    /// rates [rad/s] (the angle history's interpolation), and the angles [rad] v_cam of
+    /// eq. (14) is the mean rate of (the exposure angles of ExposureRate), about which s is taken.
+    std::vector<std::string> unit_rates;
+    std::vector<std::string> reference_angles;
     std::string rate_command;               ///< (pan, tilt) PTU rate command [rad/s], eq. (18)
     std::string focal_length_command;       ///< zoom command [m] (Sec. 5, zf_<side>)
     std::string focus_command;              ///< focus position command [1] (Sec. 5, zf_<side>)

@@ -238,6 +238,11 @@ class Oike2007Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = oike::OikeSystemConfig::from_yaml(doc.root());
+      // On hardware a frame's age comes from its stamp (exposure_angles_<side>); the
+      // simulation's model of a known grabber latency is not wired into this boundary.
+      if (system_.camera_latency.frame_latency > 0.0) {
+        doc.root().child("controller").fail("frame_latency", "is not supported by `saccade run` (the frames' stamps give their age)");
+      }
     }
     const int method = root.get_or<int>("method", 3);
     if (method < 1 || method > 3) root.fail("method", "must be 1, 2 or 3 (Oike et al. Sec. 4)");
