@@ -16,7 +16,8 @@
 //
 // Optional predictor (horizon H > 0, H = L): the target's direction theta = aim_at(0, d_W) is
 // extrapolated by its mean rate over the last frame, s += (theta_k - theta_{k-1}) H / Delta t,
-// so that s is the offset of where the target is now rather than where it was L ago.
+// so that s is the offset of where the target is now rather than where it was L ago. Measured on
+// the head walk it loses the head (docs/oike2007.md, "A frame of camera latency"): off by default.
 #pragma once
 
 #include <Eigen/Core>

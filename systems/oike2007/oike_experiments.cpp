@@ -117,6 +117,39 @@ void write_strips(const OikeSystemConfig& c, const OikeRun& run, const std::vect
   if (!cv::imwrite(path.string(), all)) throw std::runtime_error("cannot write " + path.string());
 }
 
+// kmeans_colours.csv: per frame and camera, the K-means colour model against the head's true
+// colours (kmeans_colour_diagnosis.hpp), with the camera's exposure gain.
+std::string kmeans_colours_csv(const OikeRun& r) {
+  std::string csv = "frame,side,gain_g,error_px,target_pixels,head_area_px,face_Y,face_U,face_V,hair_Y,hair_U,hair_V,"
+                    "face_to_target,face_to_contour,face_to_interior,hair_to_target,hair_to_contour,hair_to_interior,contour_samples,"
+                    "saturated_samples,interior_centres";
+  for (int j = 0; j < 3; ++j) csv += fmt::format(",t{0}_Y,t{0}_U,t{0}_V,t{0}_du,t{0}_dv", j);
+  csv += "\n";
+  const char* side[2] = {"left", "right"};
+  for (size_t k = 0; k < r.kmeans_colours.size(); ++k) {
+    for (size_t i = 0; i < 2; ++i) {
+      const KMeansColourRecord& c = r.kmeans_colours[k][i];
+      csv += fmt::format("{},{},{:.4f},{:.2f},{},{:.0f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},{:.1f},"
+                         "{:.1f},{},{},{}",
+                         k, side[i], r.gains.empty() ? 1.0 : r.gains[k][i][1], (r.centre[k][i] - r.truth_px[k][i]).norm(),
+                         c.target_pixels, c.head_area_px, c.face_yuv[0], c.face_yuv[1], c.face_yuv[2], c.hair_yuv[0],
+                         c.hair_yuv[1], c.hair_yuv[2], c.face_to_target, c.face_to_contour, c.face_to_interior,
+                         c.hair_to_target, c.hair_to_contour, c.hair_to_interior, c.contour_samples, c.saturated_samples,
+                         c.interior_centres);
+      for (size_t j = 0; j < 3; ++j) {
+        if (static_cast<int>(j) < c.n_target) {
+          csv += fmt::format(",{:.1f},{:.1f},{:.1f},{:.2f},{:.2f}", c.target_yuv[j][0], c.target_yuv[j][1], c.target_yuv[j][2],
+                             c.target_position[j][0], c.target_position[j][1]);
+        } else {
+          csv += ",,,,,";
+        }
+      }
+      csv += "\n";
+    }
+  }
+  return csv;
+}
+
 std::vector<double> frame_axis(size_t n, size_t from = 0) {
   std::vector<double> x;
   for (size_t k = from; k < n; ++k) x.push_back(static_cast<double>(k));
@@ -164,6 +197,7 @@ OikeRun run_oike_system(const OikeSystemConfig& c, const OikeScene& scene, Coupl
     all.insert(all.end(), gains[0].begin(), gains[0].end());
   }
 
+  const int tracker_block = c.fixed_threshold ? d.block_index("tracker") : -1;
   OikeRun run;
   // Ground truth through the true cameras (the world's: the model unless calibration error).
   const std::array<estimation::kmeans::StereoCameraGeometry, 2> geometry = {fv_ptz_world_geometry(c, 0),
@@ -219,6 +253,20 @@ OikeRun run_oike_system(const OikeSystemConfig& c, const OikeScene& scene, Coupl
       run.fixed_status.push_back({ctx.output(fixed[1][0]).vector[0], ctx.output(fixed[1][1]).vector[0]});
     }
     if (!gains.empty()) run.gains.push_back({ctx.output(gains[0][0]).vector, ctx.output(gains[0][1]).vector});
+    if (tracker_block >= 0) {
+      // The tracker's state after this frame (the monitor runs after the instant's updates).
+      constexpr int n = estimation::kmeans::KMeansTrackerState::kPackedSize;
+      const Eigen::VectorXd& xd = ctx.state(tracker_block).xd;
+      const Eigen::Vector3d axes = scene.target.semi_axes();
+      std::array<KMeansColourRecord, 2> rec;
+      for (size_t i = 0; i < 2; ++i) {
+        const auto state = estimation::kmeans::KMeansTrackerState::unpack(xd.segment(1 + n * static_cast<int>(i), n));
+        const double px_per_m = focal[i] / (dist[i] * c.camera.pixel_pitch);
+        rec[i] = diagnose_kmeans_colours(ctx.output(loc[i].frame).frame, state, truth[i], axes.x() * px_per_m,
+                                         axes.y() * px_per_m, c.tracker.colour_weights);
+      }
+      run.kmeans_colours.push_back(rec);
+    }
   });
   Progress progress(fmt::format("method {}", static_cast<int>(method)), c.frames);
   for (int k = 1; k <= c.frames; ++k) {
@@ -695,6 +743,7 @@ class HeadExperiment final : public Experiment {
                            g ? r.gains[k][1][2] / r.gains[k][1][0] : 1.0);
       }
       write_file_atomically(out / "illumination.csv", ill);
+      write_file_atomically(out / "kmeans_colours.csv", kmeans_colours_csv(r));
       summary.notes.push_back("tracker_comparison: the K-means tracker drives the loop; the fixed colour-threshold "
                               "tracker watches the same frames (illumination.csv per frame).");
     }

@@ -17,6 +17,7 @@
 #include "estimation/kmeans/relative_reliability.hpp"
 #include "model/config/yaml_config.hpp"
 #include "systems/experiment.hpp"
+#include "systems/oike2007/kmeans_colour_diagnosis.hpp"
 #include "systems/oike2007/oike_system.hpp"
 #include "view/simulation_view.hpp"
 
@@ -43,6 +44,9 @@ struct OikeRun {
   std::vector<std::array<double, 2>> fixed_status;
   /// With auto exposure or white balance: the sensor gains (R, G, B) each camera applied; empty otherwise.
   std::vector<std::array<Eigen::Vector3d, 2>> gains;
+  /// With config.fixed_threshold (the illumination comparison): the K-means tracker's colour
+  /// model against the head's true colours, per frame and camera (kmeans_colour_diagnosis.hpp).
+  std::vector<std::array<KMeansColourRecord, 2>> kmeans_colours;
 };
 
 /// Runs the system for `method` and records every frame; frames listed in keep_frames are copied.
