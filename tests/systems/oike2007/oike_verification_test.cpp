@@ -14,6 +14,7 @@
 #include <set>
 
 #include "systems/verify_systems.hpp"
+#include "tests/support/instrumented_build.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace saccade::systems::oike2007 {
@@ -135,18 +136,20 @@ TEST(OikeVerification, ShippedConfigMeetsTheMarginSpecAtEveryOperatingPoint) {
 TEST(OikeVerification, ShippedConfigMonteCarloOverThePtuCovariancePasses) {
   // The first 8 samples of the shipped sweep (the PTU's servo time constant and latency drawn
   // from configs/identification/oike_ptu_covariance.yaml, `saccade identify ptu`'s output); the
-  // full 64 are in docs/oike2007.md.
+  // full 64 are in docs/oike2007.md. The instrumented build runs the same code on the first 2:
+  // each sample there takes minutes, and more samples add no code path.
+  const int samples = test_support::kInstrumentedBuild ? 2 : 8;
   const auto config = load_system_verify_config(source_file("configs/verification/oike2007.yaml"));
   ASSERT_TRUE(config.monte_carlo);
   ASSERT_TRUE(config.min_fraction_passing);
-  const v::MonteCarloRun run = v::run_config_monte_carlo(config, {}, 2, 8);
+  const v::MonteCarloRun run = v::run_config_monte_carlo(config, {}, 2, samples);
   const v::MonteCarloSummary s = v::summarise(run);
   EXPECT_EQ(s.errors, 0);
   EXPECT_GE(s.fraction_passing, *config.min_fraction_passing);
   // The samples do differ: the PTU parameters move the phase crossover.
   std::set<double> latencies;
   for (const auto& r : run.results) latencies.insert(r.parameters.at("latency"));
-  EXPECT_EQ(latencies.size(), 8u);
+  EXPECT_EQ(latencies.size(), static_cast<std::size_t>(samples));
 }
 
 TEST(OikeVerification, ShippedConfigSmallStepAgreesWithinFivePercent) {
