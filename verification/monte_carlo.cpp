@@ -22,16 +22,6 @@ namespace {
 using model::config::ConfigDocument;
 using model::config::ConfigNode;
 
-/// F with F F^T = Sigma: Cholesky when positive definite, else from the eigen decomposition
-/// (a semi-definite covariance, e.g. a parameter fixed during identification).
-Eigen::MatrixXd covariance_factor(const Eigen::MatrixXd& sigma) {
-  Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-  if (llt.info() == Eigen::Success) return llt.matrixL();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sigma);
-  const Eigen::VectorXd d = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-  return eig.eigenvectors() * d.asDiagonal();
-}
-
 nlohmann::json number(double v) {
   if (std::isfinite(v)) return v;
   if (std::isnan(v)) return "nan";
@@ -62,13 +52,30 @@ double percentile(const std::vector<double>& sorted, double p) {
 
 }  // namespace
 
-namespace {
-ParameterCovariance parameter_covariance_of(const ConfigDocument& doc) {
-  const ConfigNode root = doc.root();
+Eigen::MatrixXd covariance_factor(const Eigen::MatrixXd& sigma) {
+  Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  if (llt.info() == Eigen::Success) return llt.matrixL();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sigma);
+  const Eigen::VectorXd d = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return eig.eigenvectors() * d.asDiagonal();
+}
+
+Eigen::VectorXd draw_from(const ParameterCovariance& c, const Eigen::VectorXd& z) {
+  if (z.size() != c.mean.size() || c.covariance.rows() != c.mean.size() || c.covariance.cols() != c.mean.size()) {
+    throw std::invalid_argument(fmt::format("draw_from: {} normals for {} parameters", z.size(), c.mean.size()));
+  }
+  return c.mean + covariance_factor(c.covariance) * z;
+}
+
+ParameterCovariance read_parameter_covariance(const ConfigNode& root) {
   ParameterCovariance c;
   c.names = root.get_list<std::string>("parameters");
   (void)root.get_or<std::string>("description", "");
   const auto n = static_cast<Eigen::Index>(c.names.size());
+  if (root.has("units")) {
+    c.units = root.get_list<std::string>("units");
+    if (static_cast<Eigen::Index>(c.units.size()) != n) root.fail("units", fmt::format("must give one unit per parameter ({})", n));
+  }
   if (n == 0) root.fail("parameters", "must name at least one parameter");
   std::set<std::string> unique(c.names.begin(), c.names.end());
   if (static_cast<Eigen::Index>(unique.size()) != n) root.fail("parameters", "names a parameter twice");
@@ -84,6 +91,12 @@ ParameterCovariance parameter_covariance_of(const ConfigDocument& doc) {
   const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c.covariance).eigenvalues();
   if (eig.minCoeff() < -1e-12 * eig.cwiseAbs().maxCoeff())
     root.fail("covariance", fmt::format("must be positive semi-definite (eigenvalue {:g})", eig.minCoeff()));
+  return c;
+}
+
+namespace {
+ParameterCovariance parameter_covariance_of(const ConfigDocument& doc) {
+  ParameterCovariance c = read_parameter_covariance(doc.root());
   doc.check_all_used();
   return c;
 }
@@ -146,7 +159,7 @@ ParameterSample draw_sample(const MonteCarloSpec& spec, int index) {
     std::normal_distribution<double> normal(0.0, 1.0);
     Eigen::VectorXd z(c.mean.size());
     for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = normal(rng);
-    const Eigen::VectorXd x = c.mean + covariance_factor(c.covariance) * z;
+    const Eigen::VectorXd x = draw_from(c, z);
     for (size_t i = 0; i < c.names.size(); ++i) out[c.names[i]] = x(static_cast<Eigen::Index>(i));
   }
   for (const ParameterRange& r : spec.ranges) {

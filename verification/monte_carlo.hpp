@@ -47,12 +47,28 @@ struct ParameterRange {
 ///   covariance: [c11, c12, c13,                                   # row-major n x n,
 ///                c21, c22, c23,                                   # symmetric positive
 ///                c31, c32, c33]                                   # semi-definite
+///   units: [ohm, N m/A, N m s/rad]                               # optional, one per parameter
 ///   description: "..."                                            # optional
 struct ParameterCovariance {
   std::vector<std::string> names;
+  std::vector<std::string> units;  ///< empty when the file gives none
   Eigen::VectorXd mean;
   Eigen::MatrixXd covariance;
 };
+
+/// Reads and checks such a mapping at `node` (a file's root, or a block inside a larger document
+/// such as a calibration report); the caller checks the document's unused keys.
+/// @throws model::config::ConfigError as load_parameter_covariance, naming `node`'s keys.
+ParameterCovariance read_parameter_covariance(const model::config::ConfigNode& node);
+
+/// F with F F^T = covariance: the Cholesky factor L when the covariance is positive definite,
+/// else V sqrt(max(D, 0)) of its eigen decomposition (a semi-definite covariance, e.g. a
+/// parameter held fixed).
+[[nodiscard]] Eigen::MatrixXd covariance_factor(const Eigen::MatrixXd& covariance);
+
+/// The draw mean + F z of `c` for the standard normal vector z (size n).
+/// @throws std::invalid_argument if the sizes disagree.
+[[nodiscard]] Eigen::VectorXd draw_from(const ParameterCovariance& c, const Eigen::VectorXd& z);
 
 /// @throws model::config::ConfigError naming the file and key: unreadable, unknown keys,
 ///         sizes that disagree, repeated names, a covariance that is not symmetric (to 1e-12

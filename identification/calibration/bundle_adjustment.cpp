@@ -210,36 +210,46 @@ BundleAdjustmentSolution bundle_adjust(const std::vector<CameraCorners>& cameras
       blocks.push_back(ext[c].data());
     }
   }
+  // Every pair of blocks (the cross terms too): the joint covariance a draw of the whole rig needs.
   std::vector<std::pair<const double*, const double*>> pairs;
-  for (const double* b : blocks) {
-    pairs.emplace_back(b, b);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = i; j < blocks.size(); ++j) {
+      pairs.emplace_back(blocks[i], blocks[j]);
+    }
   }
   if (!covariance.Compute(pairs, &problem)) {
     return out;
   }
+  const auto size = static_cast<Eigen::Index>(9 * n + 6 * (n - 1));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> joint(size, size);
+  if (!covariance.GetCovarianceMatrix(blocks, joint.data())) {
+    return out;
+  }
   out.covariance_available = true;
   const double s2 = out.sigma_px * out.sigma_px;
+  out.parameter_covariance = s2 * joint;
+  out.parameter_covariance = 0.5 * (out.parameter_covariance + out.parameter_covariance.transpose()).eval();
+  const Eigen::MatrixXd& C = out.parameter_covariance;
+  const auto sd = [&](Eigen::Index i) { return std::sqrt(std::max(0.0, C(i, i))); };
+  Eigen::Index row = 0;  // the first row of camera c's blocks
   for (std::size_t c = 0; c < n; ++c) {
-    Eigen::Matrix<double, 9, 9, Eigen::RowMajor> Ci;
-    covariance.GetCovarianceBlock(intr[c].data(), intr[c].data(), Ci.data());
     for (int i = 0; i < 9; ++i) {
-      out.intrinsics_std[c][static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, s2 * Ci(i, i)));
+      out.intrinsics_std[c][static_cast<std::size_t>(i)] = sd(row + i);
     }
+    row += 9;
     if (c == 0) {
       continue;
     }
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> Ce;
-    covariance.GetCovarianceBlock(ext[c].data(), ext[c].data(), Ce.data());
     for (int i = 0; i < 3; ++i) {
-      out.rotation_std_rad[c][static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, s2 * Ce(i, i)));
-      out.translation_std_m[c][static_cast<std::size_t>(i)] =
-          std::sqrt(std::max(0.0, s2 * Ce(i + 3, i + 3)));
+      out.rotation_std_rad[c][static_cast<std::size_t>(i)] = sd(row + i);
+      out.translation_std_m[c][static_cast<std::size_t>(i)] = sd(row + 3 + i);
     }
     // baseline = |t|: d baseline / d t = t^T / |t|.
     const Eigen::Vector3d t(ext[c][3], ext[c][4], ext[c][5]);
     const Eigen::Vector3d u = t.normalized();
-    const Eigen::Matrix3d Ct = Ce.block<3, 3>(3, 3);
-    out.baseline_std_m[c] = std::sqrt(std::max(0.0, s2 * u.dot(Ct * u)));
+    const Eigen::Matrix3d Ct = C.block<3, 3>(row + 3, row + 3);
+    out.baseline_std_m[c] = std::sqrt(std::max(0.0, u.dot(Ct * u)));
+    row += 6;
   }
   return out;
 }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "identification/calibration/chessboard.hpp"
 #include "identification/calibration/corner_detection.hpp"
 #include "identification/calibration/rig_reprojection.hpp"
@@ -33,11 +35,15 @@ struct BundleAdjustmentOptions {
 ///
 /// Covariance: Ceres' (J^T J)^-1 of the intrinsics and extrinsics blocks (board poses are
 /// nuisance parameters), scaled by sigma^2 = sum |e|^2 / (2 n_corners - n_parameters), the
-/// residual variance per image coordinate.
+/// residual variance per image coordinate. `parameter_covariance` is the joint matrix over every
+/// camera's blocks in the order camera 1 (fx, fy, cx, cy, k1, k2, p1, p2, k3), camera 2 (its nine
+/// intrinsics, then rvec x, y, z and t x, y, z of X_C2C1), camera 3 (likewise), ...: 9 N + 6 (N - 1)
+/// rows, units px (fx..cy), 1 (k1..k3), rad (rvec), m (t); the marginal sds are its diagonal.
 struct BundleAdjustmentSolution {
   RigParameters rig;
   RigReprojection reprojection;
   bool covariance_available = false;
+  Eigen::MatrixXd parameter_covariance;  ///< empty unless covariance_available
   double sigma_px = 0.0;  ///< residual standard deviation per coordinate (px)
   std::vector<std::array<double, 9>> intrinsics_std;  ///< per camera, Intrinsics order; NaN if n/a
   std::vector<std::array<double, 3>> rotation_std_rad;     ///< rvec of X_CkC1; camera 1 zeros

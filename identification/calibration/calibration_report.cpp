@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "model/io/atomic_output.hpp"
+#include "identification/calibration/calibration_covariance.hpp"
 #include "identification/calibration/calibration_yaml.hpp"
 
 namespace saccade::identification::calibration {
@@ -106,6 +107,7 @@ nlohmann::json calibration_report_json(const CalibrationResult& r) {
   out["rms_px"] = num(r.rms_px);
   out["sigma_px"] = num(r.solution.sigma_px);
   out["covariance_available"] = r.solution.covariance_available;
+  out["parameter_covariance"] = parameter_covariance_json(r);
   out["outliers"] = json::array();
   for (const auto& o : r.outliers) {
     out["outliers"].push_back({{"camera", o.camera},

@@ -26,6 +26,9 @@ namespace saccade::identification::calibration {
 ///              tilt_deg {min, max, range}, view_tilt_deg [per view, null if unused]}
 ///   extrinsics[] {from, to, R (3x3), t [3], baseline_m, rvec_std_rad [3], t_std_m [3], baseline_std_m}
 ///   rms_px, sigma_px, covariance_available
+///   parameter_covariance {description, parameters [names], units, mean, covariance (row-major
+///          n x n)}: the joint covariance of every intrinsic and camera-from-camera-1 pose
+///          (calibration_covariance.hpp), null when covariance_available is false
 ///   outliers[] {camera, view, file, rms_px, threshold_px}
 ///   settings {huber_scale_px, outlier_factor, outlier_min_px, min_views}
 ///   solver {iterations, initial_cost, final_cost, converged, termination}

@@ -79,9 +79,14 @@ CalibrationResult calibrate_head_on_chessboards(const model::optics::CameraHead&
 
 model::optics::CameraHead calibrated_head(const model::optics::CameraHead& nominal, const std::vector<std::string>& names,
                                           const CalibrationResult& result) {
+  return calibrated_head(nominal, names, result.rig, "chessboard calibration");
+}
+
+model::optics::CameraHead calibrated_head(const model::optics::CameraHead& nominal, const std::vector<std::string>& names,
+                                          const RigCalibration& rig, const std::string& source) {
   const model::optics::CameraIntrinsics& k1 = nominal.camera(1).intrinsics;
-  const model::optics::HeadCalibration calibration = model::optics::match_head_calibration(
-      to_calibration_file(result.rig, result.rms_px, result.board), "chessboard calibration", names, k1.width(), k1.height());
+  const model::optics::HeadCalibration calibration =
+      model::optics::match_head_calibration(to_calibration_file(rig), source, names, k1.width(), k1.height());
   std::vector<model::optics::HeadCamera> cameras = nominal.cameras();
   model::optics::PanTiltMount mount = nominal.mount();
   calibration.apply_to(cameras, mount);

@@ -51,5 +51,12 @@ struct HeadChessboardSession {
 [[nodiscard]] model::optics::CameraHead calibrated_head(const model::optics::CameraHead& nominal,
                                                         const std::vector<std::string>& names,
                                                         const CalibrationResult& result);
+/// The same with a rig (a report's calibration or a draw about it, calibration_covariance.hpp);
+/// `source` names it in errors.
+/// @throws std::runtime_error naming `source` and the camera (a head camera not in the rig, a
+///         calibration at another image size)
+[[nodiscard]] model::optics::CameraHead calibrated_head(const model::optics::CameraHead& nominal,
+                                                        const std::vector<std::string>& names,
+                                                        const RigCalibration& rig, const std::string& source);
 
 }  // namespace saccade::identification::calibration

@@ -27,7 +27,17 @@ WorldImperfections WorldImperfections::from_yaml(const config::ConfigNode& node)
     s.scale = non_negative(*c, "scale", s.scale);
     const auto model = c->get_or<std::string>("model", "nominal");
     if (model == "chessboards") s.model = CalibrationErrorSpec::Model::kChessboards;
-    else if (model != "nominal") c->fail("model", fmt::format("must be nominal or chessboards (got '{}')", model));
+    else if (model == "report") s.model = CalibrationErrorSpec::Model::kReport;
+    else if (model != "nominal") c->fail("model", fmt::format("must be nominal, chessboards or report (got '{}')", model));
+    if (s.model == CalibrationErrorSpec::Model::kReport) {
+      // The report's covariance is the whole error model: no sd of the others' beside it.
+      for (const char* key : {"focal_length", "principal_point", "distortion", "rotation", "centre"}) {
+        if (c->has(key)) c->fail(key, "is drawn from the report's covariance with model: report (only scale applies)");
+      }
+      s.report = c->resolve_path(c->get<std::string>("report"));
+    } else if (c->has("report")) {
+      c->fail("report", "is read with model: report only");
+    }
   }
   if (const auto r = node.optional_child("pan_tilt_readout")) {
     w.pan_tilt_readout.resolution = non_negative(*r, "resolution", 0.0);

@@ -17,7 +17,9 @@
 //         scale: 1.0                 # multiplies every sd above (a sweep's 0..3x); default 1
 //         model: nominal             # the controller's camera model: nominal (the config's) or
 //                                    # chessboards (what calibrating rendered chessboard views of
-//                                    # the true head finds; Zhao et al. only)
+//                                    # the true head finds; Zhao et al. only), or report (the
+//                                    # calibration of `report`, the truth drawn from its covariance)
+//         report: calibration_report.json  # with model: report only: an `identify cameras` report
 //       pan_tilt_readout:            # the angles the controller reads from the pan-tilt unit
 //         resolution: 8.98e-4        # position resolution (quantisation step) [rad]
 //         delay: 0.0                 # readout delay [s], a whole number of the delay step
@@ -37,6 +39,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "model/config/yaml_config.hpp"
 #include "model/imperfections/lighting_and_optics.hpp"
@@ -53,10 +56,14 @@ struct CalibrationErrorSpec {
   double centre = 0.0;           ///< sd of each component of the optical centre's position [m]
   double scale = 1.0;            ///< multiplies every sd (>= 0)
   /// The controller's camera model: the config's (kNominal), or the calibration that
-  /// chessboard views rendered through the true cameras give (kChessboards, the lab's way).
-  enum class Model { kNominal, kChessboards };
+  /// chessboard views rendered through the true cameras give (kChessboards, the lab's way), or
+  /// the calibration of an `identify cameras` report, the truth drawn from the report's
+  /// parameter covariance times scale^2 instead of from the sds above (kReport).
+  enum class Model { kNominal, kChessboards, kReport };
   Model model = Model::kNominal;
+  std::string report;  ///< kReport: the report file (resolved against the config's folder)
   [[nodiscard]] bool enabled() const {
+    if (model == Model::kReport) return scale > 0.0;
     return scale > 0.0 &&
            (focal_length > 0.0 || principal_point > 0.0 || distortion > 0.0 || rotation > 0.0 || centre > 0.0);
   }

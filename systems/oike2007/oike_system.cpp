@@ -170,7 +170,8 @@ OikeSystemConfig OikeSystemConfig::from_yaml(const ConfigNode& root) {
         imp->fail("camera_timing.frame_latency", fmt::format("must be a whole number of frame periods ({} s)", 1.0 / c.frame_rate));
       }
       if (c.imperfections.calibration.model != model::imperfections::CalibrationErrorSpec::Model::kNominal) {
-        imp->child("calibration").fail("model", "chessboards is implemented for zhao2011 only (docs/imperfections.md)");
+        imp->child("calibration").fail("model", fmt::format("{} is implemented for zhao2011 only (docs/imperfections.md)",
+                                                            imp->child("calibration").get<std::string>("model")));
       }
     }
   }

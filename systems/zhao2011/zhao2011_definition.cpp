@@ -77,10 +77,12 @@ Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2
   return out;
 }
 
-std::shared_ptr<const model::scene::SceneRenderer> scene_renderer(const Zhao2011Config& c) {
+std::shared_ptr<const model::scene::SceneRenderer> scene_renderer(const Zhao2011Config& c, bool with_flower) {
   auto scene = std::make_shared<model::scene::Scene>();
   if (c.background) scene->background = std::make_shared<const model::scene::Background>(c.background_settings);
-  scene->targets.push_back({model::scene::EllipsoidTarget::zhao2011_flower(), c.trajectory});
+  if (with_flower) scene->targets.push_back({model::scene::EllipsoidTarget::zhao2011_flower(), c.trajectory});
+  // world.imperfections.illumination: a window and a light gradient (off: the uniform light).
+  scene->light = c.imperfections.lighting.illumination;
   return std::make_shared<const model::scene::SceneRenderer>(scene, c.render);
 }
 

@@ -88,9 +88,11 @@ struct Zhao2011Controller {
 Zhao2011Controller add_zhao2011_controller(model::DiagramBuilder& b, const Zhao2011Config& c, const ControllerOptions& o,
                                            std::shared_ptr<const model::Block> vision = nullptr);
 
-/// The scene the simulation and the run's sim: cameras render: the flower on c.trajectory and
-/// the background, with c.render.
-[[nodiscard]] std::shared_ptr<const model::scene::SceneRenderer> scene_renderer(const Zhao2011Config& c);
+/// The scene the simulation and the run's sim: cameras render: the flower on c.trajectory
+/// (unless `with_flower` is false: the background alone, for the fringe count) and the
+/// background, lit by world.imperfections.illumination, with c.render.
+[[nodiscard]] std::shared_ptr<const model::scene::SceneRenderer> scene_renderer(const Zhao2011Config& c,
+                                                                              bool with_flower = true);
 
 /// Adds the simulation boundary (file comment) around `ctl` and closes the loop. Returns the
 /// four camera blocks (owned by the diagram built from `b`).

@@ -12,6 +12,7 @@
 #include "model/io/gnuplot.hpp"
 #include "model/optics/switching_points.hpp"
 #include "systems/summary.hpp"
+#include "systems/zhao2011/zhao2011_fringes.hpp"
 #include "systems/zhao2011/zhao2011_imperfections.hpp"
 #include "systems/zhao2011/zhao2011_metrics.hpp"
 #include "systems/zhao2011/zhao2011_strips.hpp"
@@ -122,6 +123,9 @@ class Zhao2011Experiment final : public Experiment {
     summary.figures["rendered_frames"] = 4 * static_cast<long long>(run.t.size());
     summary.figures["render_quality"] = c.render.quality == model::scene::RenderQuality::kFast ? "fast" : "reference";
     if (const auto cal = calibration_figures(c); !cal.is_null()) summary.figures["calibration"] = cal;
+    // eq. (8)'s pixels on the background alone (the demosaic fringes; with the scene's light and
+    // the optics of world.imperfections), cameras 1-4, at the start pose.
+    if (c.background) summary.figures["background_fringe_pixels"] = background_fringe_pixels(c);
     write_chessboard_calibration(c, out);
     record_real_time_factor(summary, clock);
     summary.figures["background_cache_hits"] = run.background_hits;

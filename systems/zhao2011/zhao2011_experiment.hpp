@@ -8,7 +8,8 @@
 //   angles.png       (d) pan and tilt angles and their references
 //   predictor.png    selected-camera centroid error with and without the target predictor
 //   summary.json / summary.md  (with world.imperfections.calibration: `calibration`, the
-//                    controller's head against the true one)
+//                    controller's head against the true one; with a background,
+//                    `background_fringe_pixels`, zhao2011_fringes.hpp)
 //   calibration.yaml, calibration_report.json, coverage_<camera>.png
 //                    with calibration.model: chessboards, the calibration the controller holds
 //
@@ -32,7 +33,8 @@
 //   acquisition: point_at_target | home
 //   simulator: {...}
 //   strips: {start_s, period_s, count}
-//   world: {imperfections: {seed, calibration: {...}}}  (zhao2011_imperfections.hpp)
+//   world: {imperfections: {seed, calibration, pan_tilt_readout, drive, camera_timing,
+//                           illumination, optics}}  (zhao2011_imperfections.hpp)
 #pragma once
 
 #include <memory>

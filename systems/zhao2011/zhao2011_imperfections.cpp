@@ -8,12 +8,18 @@
 #include <memory>
 #include <stdexcept>
 
+#include "identification/calibration/calibration_covariance.hpp"
 #include "identification/calibration/calibration_report.hpp"
 #include "identification/calibration/head_chessboard_calibration.hpp"
 #include "model/imperfections/calibration_error.hpp"
 #include "model/whole_steps.hpp"
 
 namespace saccade::systems::zhao2011 {
+
+namespace {
+constexpr const char* kFixedExposure =
+    "is not modelled for the Zhao head (its high-speed cameras run at a fixed exposure and colour balance)";
+}  // namespace
 
 void read_zhao2011_imperfections(const model::config::ConfigNode& root, Zhao2011Config& c) {
   namespace cal = identification::calibration;
@@ -31,7 +37,32 @@ void read_zhao2011_imperfections(const model::config::ConfigNode& root, Zhao2011
   // Oike et al.'s PTU command link and two computers have no counterpart on this head.
   if (w.command_link.enabled()) imp->fail("command_link.jitter", "is not modelled for the Zhao head (position-mode servos)");
   if (w.partner_link.enabled()) imp->fail("partner_link.delay", "is not modelled for the Zhao head (one computer)");
+  // The paper's high-speed camera heads run at a fixed exposure (III-A names none other; a
+  // 500 fps tracker cannot let its exposure and colour balance wander under eq. (8)'s fixed
+  // thresholds): no auto exposure or white balance (docs/imperfections.md).
+  if (w.lighting.auto_exposure.enabled()) imp->fail("auto_exposure.time_constant", kFixedExposure);
+  if (w.lighting.white_balance.enabled()) imp->fail("white_balance.time_constant", kFixedExposure);
   const auto& spec = w.calibration;
+  if (spec.model == model::imperfections::CalibrationErrorSpec::Model::kReport) {
+    // The lab's calibration (the report's) is the controller's; the truth one draw about it.
+    const auto names = c.head->camera_names;
+    const auto report = imp->child("calibration").build("report", [&] {
+      return std::make_shared<const cal::CalibrationCovariance>(cal::load_calibration_covariance(spec.report));
+    });
+    const auto at = [&](const cal::RigCalibration& rig, const std::string& what) {
+      return imp->child("calibration").build("report", [&] {
+        return cal::calibrated_head(c.head->head, names, rig, fmt::format("{} ({})", spec.report, what));
+      });
+    };
+    c.world_head = std::make_shared<const model::optics::CameraHead>(
+        spec.enabled() ? at(cal::draw_rig(*report, spec.scale, w.seed), "the drawn truth") : at(report->estimate, "its calibration"));
+    auto controller = std::make_shared<model::optics::CameraHeadConfig>(*c.head);
+    controller->head = at(report->estimate, "its calibration");
+    controller->calibration_file.reset();
+    c.head = std::move(controller);
+    c.calibration_report = report;
+    return;
+  }
   if (spec.enabled()) {
     c.world_head = std::make_shared<const model::optics::CameraHead>(
         imp->build("calibration", [&] { return model::imperfections::true_head(c.head->head, spec, w.seed); }));
@@ -55,7 +86,9 @@ void read_zhao2011_imperfections(const model::config::ConfigNode& root, Zhao2011
 }
 
 nlohmann::json calibration_figures(const Zhao2011Config& c) {
-  if (!c.world_head || (!c.imperfections.calibration.enabled() && !c.chessboard_calibration)) return nullptr;
+  if (!c.world_head || (!c.imperfections.calibration.enabled() && !c.chessboard_calibration && !c.calibration_report)) {
+    return nullptr;
+  }
   nlohmann::json cams = nlohmann::json::array();
   for (int k = 1; k <= c.world_head->camera_count(); ++k) {
     const auto& t = c.world_head->camera(k);
@@ -87,8 +120,10 @@ nlohmann::json calibration_figures(const Zhao2011Config& c) {
     }
     cams.push_back(j);
   }
-  nlohmann::json out = {{"model", c.chessboard_calibration ? "chessboards" : "nominal"}, {"cameras", cams}};
+  const char* model = c.chessboard_calibration ? "chessboards" : c.calibration_report ? "report" : "nominal";
+  nlohmann::json out = {{"model", model}, {"cameras", cams}};
   if (c.chessboard_calibration) out["rms_px"] = c.chessboard_calibration->rms_px;
+  if (c.calibration_report) out["report"] = c.calibration_report->source;
   return out;
 }
 

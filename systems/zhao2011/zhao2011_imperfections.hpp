@@ -9,8 +9,11 @@
 //                       rendered through the true head (identification/calibration/
 //                       head_chessboard_calibration.hpp), applied to the config's head as a
 //                       calibration file is: what a lab's controller would hold.
-// The pan-tilt readout, command-link and partner-link imperfections are Oike et al.'s only so
-// far: a Zhao config that turns one on is an error naming the key.
+// The illumination (window, gradient) and the optics (lens PSF, OLPF) are read here with the
+// other keys and applied where the cameras are built (scene_renderer, camera_render_settings).
+// The command link, the partner link, auto exposure and white balance have no counterpart on
+// this head (position-mode servos, one computer, fixed-exposure cameras): a Zhao config that
+// turns one on is an error naming the key.
 #pragma once
 
 #include <filesystem>

@@ -249,6 +249,8 @@ model::scene::CameraRenderSettings camera_render_settings(const Zhao2011Config& 
   p.exposure = c.exposure;
   p.pixel_pitch = c.head->pixel_pitch;
   p.sensor = c.sensor;
+  // world.imperfections.optics: the lens PSF and the OLPF on the radiance (off: the defocus disc alone).
+  p.optical_filter = c.imperfections.lighting.optics;
   return p;
 }
 

@@ -44,6 +44,7 @@ class SimulationView;
 }
 namespace saccade::identification::calibration {
 struct CalibrationResult;
+struct CalibrationCovariance;
 }
 
 namespace saccade::systems::zhao2011 {
@@ -59,6 +60,9 @@ struct Zhao2011Config {
   std::shared_ptr<const model::optics::CameraHead> world_head;
   /// With world.imperfections.calibration.model: chessboards, the calibration that gave `head`.
   std::shared_ptr<const identification::calibration::CalibrationResult> chessboard_calibration;
+  /// With world.imperfections.calibration.model: report, the report whose calibration gave
+  /// `head` and whose covariance drew `world_head`.
+  std::shared_ptr<const identification::calibration::CalibrationCovariance> calibration_report;
   std::vector<double> switching_points;               ///< in force [m]
   std::vector<double> breakpoints;                    ///< D_1..D_4 [m], eq. (17)-(20)
   std::shared_ptr<const model::scene::Trajectory> trajectory;
@@ -124,7 +128,8 @@ struct Zhao2011Run {
 };
 
 /// The render settings of camera `number` (1..4) of the head: frame period, exposure, pixel
-/// pitch and sensor of `config` (one definition for the simulation, the sim: cameras and tests).
+/// pitch, sensor and world.imperfections.optics (lens PSF, OLPF) of `config` (one definition for
+/// the simulation, the sim: cameras and tests).
 [[nodiscard]] model::scene::CameraRenderSettings camera_render_settings(const Zhao2011Config& config, int number);
 
 /// Builds the diagram and simulates config.duration seconds. `use_prediction` selects the

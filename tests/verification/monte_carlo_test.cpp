@@ -128,6 +128,27 @@ std::string write(const std::string& name, const std::string& text) {
   return path.string();
 }
 
+// Sigma = [[4, 2], [2, 5]] = L L^T with L = [[2, 0], [1, 2]] (4 = 2^2, 2 = 2 * 1, 5 = 1 + 2^2):
+// for z = (0.5, -1) the draw is mean + L z = (1, -2) + (1, 0.5 - 2) = (2, -3.5).
+TEST(ParameterCovarianceDraw, TwoByTwoWithAKnownCholeskyFactorGivesTheHandDraw) {
+  ParameterCovariance c;
+  c.names = {"a", "b"};
+  c.mean = Eigen::Vector2d(1.0, -2.0);
+  c.covariance = (Eigen::Matrix2d() << 4.0, 2.0, 2.0, 5.0).finished();
+  const Eigen::MatrixXd L = covariance_factor(c.covariance);
+  EXPECT_EQ(L, (Eigen::Matrix2d() << 2.0, 0.0, 1.0, 2.0).finished());
+  const Eigen::VectorXd x = draw_from(c, Eigen::Vector2d(0.5, -1.0));
+  EXPECT_EQ(x(0), 2.0);
+  EXPECT_EQ(x(1), -3.5);
+  EXPECT_THROW((void)draw_from(c, Eigen::Vector3d::Zero()), std::invalid_argument);
+  // A semi-definite covariance (b = a): its factor still reproduces it, and every draw has b = a.
+  c.covariance = (Eigen::Matrix2d() << 1.0, 1.0, 1.0, 1.0).finished();
+  const Eigen::MatrixXd F = covariance_factor(c.covariance);
+  EXPECT_LT((F * F.transpose() - c.covariance).cwiseAbs().maxCoeff(), 1e-15);
+  const Eigen::VectorXd y = draw_from(c, Eigen::Vector2d(0.3, -1.7));
+  EXPECT_NEAR(y(0) - c.mean(0), y(1) - c.mean(1), 1e-15);
+}
+
 TEST(MonteCarlo, CovarianceSamplesHaveTheFileMeanAndCovariance) {
   const std::string path = write("cov.yaml",
                                  "parameters: [resistance, torque_constant]\n"

@@ -1,7 +1,7 @@
 // world.imperfections in the Zhao et al. system (zhao2011_imperfections.hpp): all off is the
 // perfect world bit for bit, a known mount rotation moves the triangulated point as the hand
 // calculation says, the realistic configs give the controller the chessboard-calibrated head,
-// and bad keys name file and key.
+// the light and the optics reach the cameras, and bad keys name file and key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,9 +12,12 @@
 
 #include "estimation/triangulation.hpp"
 #include "identification/calibration/calibrate_cameras.hpp"
+#include "identification/calibration/calibration_covariance.hpp"
 #include "model/config/yaml_config.hpp"
 #include "model/imperfections/calibration_error.hpp"
 #include "model/optics/camera_head.hpp"
+#include "systems/zhao2011/zhao2011_definition.hpp"
+#include "systems/zhao2011/zhao2011_fringes.hpp"
 #include "systems/zhao2011/zhao2011_imperfections.hpp"
 #include "systems/zhao2011/zhao2011_system.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -86,6 +89,12 @@ world:
     pan_tilt_readout: {resolution: 0, delay: 0}
     command_link: {jitter: 0}
     partner_link: {delay: 0}
+    illumination:
+      window: {direction: [0, 0, 1], gain: 1.0, radius: 0.1}
+      gradient: {per_metre: [0, 0, 0], origin: [0, 0, 1]}
+    auto_exposure: {time_constant: 0}
+    white_balance: {time_constant: 0}
+    optics: {psf_sigma: 0, olpf_separation: 0}
 )"));
   EXPECT_FALSE(zeros.imperfections.any());
   Zhao2011Config before = plain;
@@ -159,11 +168,109 @@ TEST(Zhao2011Imperfections, RealisticConfigGivesTheControllerTheChessboardHead) 
               1e3 * Eigen::AngleAxisd(c.world_head->camera(1).R_HC).angle(), 1e-9);
 }
 
+TEST(Zhao2011Imperfections, ReportModelGivesTheControllerTheReportAndTheWorldADraw) {
+  // configs/zhao2011/rotation_report.yaml: the controller holds the shipped report's
+  // calibration, the world the rig drawn from its covariance with the config's seed (1).
+  namespace cal = identification::calibration;
+  const std::string source = std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/";
+  const Zhao2011Config c = parse(source + "rotation_report.yaml");
+  const cal::CalibrationCovariance report = cal::load_calibration_covariance(source + "calibration/head_calibration_report.json");
+  const cal::RigCalibration truth = cal::draw_rig(report, 1.0, 1);
+  const optics::CameraHead nominal = parse(source + "rotation.yaml").head->head;
+  ASSERT_TRUE(c.calibration_report);
+  const auto relative = [](const optics::CameraHead& h, int k) { return h.camera(1).X_HC().inverse() * h.camera(k).X_HC(); };
+  for (int k = 1; k <= 4; ++k) {
+    const auto i = static_cast<std::size_t>(k - 1);
+    const auto& m = c.head->head.camera(k).intrinsics;
+    const auto& t = c.world_head->camera(k).intrinsics;
+    const auto& e = report.estimate.cameras[i].intrinsics;
+    const auto& d = truth.cameras[i].intrinsics;
+    EXPECT_EQ(m.fx(), e.fx) << k;
+    EXPECT_EQ(m.cy(), e.cy) << k;
+    EXPECT_EQ(m.distortion().k1, e.k1) << k;
+    EXPECT_EQ(t.fx(), d.fx) << k;
+    EXPECT_EQ(t.fy(), d.fy) << k;
+    EXPECT_EQ(t.cx(), d.cx) << k;
+    EXPECT_EQ(t.distortion().k2, d.k2) << k;
+    EXPECT_NE(t.fx(), m.fx()) << k;
+    if (k == 1) continue;
+    // Camera k relative to camera 1 is the drawn X_CkC1's inverse: R^T, -R^T t.
+    const auto& x = truth.extrinsics[i - 1];
+    const Eigen::Isometry3d rel = relative(*c.world_head, k);
+    EXPECT_LT((rel.linear() - x.R.transpose()).cwiseAbs().maxCoeff(), 1e-12) << k;
+    EXPECT_LT((rel.translation() + x.R.transpose() * x.t).cwiseAbs().maxCoeff(), 1e-12) << k;
+  }
+  // Camera 1's pose on the platform is not in the report: nominal in both heads.
+  EXPECT_EQ(c.head->head.camera(1).R_HC, nominal.camera(1).R_HC);
+  EXPECT_EQ(c.world_head->camera(1).position_H, nominal.camera(1).position_H);
+  EXPECT_EQ(calibration_figures(c)["model"], "report");
+  // scale: 0, the truth is the report's calibration itself.
+  std::string text = shipped_text("rotation_report.yaml");
+  const auto at = text.find("scale: 1.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 10, "scale: 0.0");
+  const auto file = text.find("calibration/head_calibration_report.json");
+  ASSERT_NE(file, std::string::npos);
+  text.replace(file, 0, source);
+  const Zhao2011Config zero = parse(write_config("report_zero.yaml", text));
+  for (int k = 1; k <= 4; ++k) {
+    EXPECT_EQ(zero.world_head->camera(k).intrinsics.fx(), zero.head->head.camera(k).intrinsics.fx()) << k;
+    EXPECT_EQ(zero.world_head->camera(k).X_HC().matrix(), zero.head->head.camera(k).X_HC().matrix()) << k;
+  }
+}
+
+TEST(Zhao2011Imperfections, LightAndOpticsReachEveryCameraAndTheOpticsSoftenTheFringes) {
+  // The keys of Oike et al.'s section, read by the same reader: the scene the cameras render
+  // is lit by the window and the gradient, and every camera's render settings carry the lens
+  // PSF and the OLPF. Off, neither is there.
+  const Zhao2011Config ideal = parse(write_config("ideal.yaml", shipped_text("rotation.yaml")));
+  const Zhao2011Config lit = parse(write_config("lit.yaml", shipped_text("rotation.yaml") + R"(
+world:
+  imperfections:
+    illumination:
+      window: {direction: [-0.25, -0.05, 1.0], gain: 6.0, colour: [0.85, 1.0, 1.25], radius: 0.12, softness: 0.08}
+      gradient: {per_metre: [0.08, 0, 0], origin: [0, 0, 2.5]}
+    optics: {psf_sigma: 3.0e-6, olpf_separation: 1.0e-5}
+)"));
+  const auto& light = scene_renderer(lit)->scene().light;
+  EXPECT_EQ(light.window.gain, 6.0);
+  EXPECT_NEAR(light.window.direction_W.z(), 1.0 / std::sqrt(0.25 * 0.25 + 0.05 * 0.05 + 1.0), 1e-15);
+  EXPECT_EQ(light.gradient.per_metre, Eigen::Vector3d(0.08, 0.0, 0.0));
+  EXPECT_FALSE(scene_renderer(ideal)->scene().light.enabled());
+  for (int i = 1; i <= 4; ++i) {
+    EXPECT_EQ(camera_render_settings(lit, i).optical_filter.psf_sigma, 3.0e-6) << i;
+    EXPECT_EQ(camera_render_settings(lit, i).optical_filter.olpf_separation, 1.0e-5) << i;
+    EXPECT_FALSE(camera_render_settings(ideal, i).optical_filter.enabled()) << i;
+  }
+  // The shipped optics config against the ideal one, on the background alone (eq. (8)'s pixels
+  // at the patch edges, 4 frames): the OLPF takes most of the 12 mm cameras' demosaic fringes
+  // (measured 22.8 -> 1.9 and 24.5 -> 2.4 over 10 frames); camera 1's count does not fall
+  // (16.9 -> 21.4: the blend of two non-red patches across an edge can be red, docs/zhao2011.md
+  // section 12).
+  const Zhao2011Config optics = parse(std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/rotation_optics.yaml");
+  const auto sharp = background_fringe_pixels(ideal, 4), soft = background_fringe_pixels(optics, 4);
+  for (std::size_t i = 2; i < 4; ++i) {
+    EXPECT_GT(sharp[i], 10.0) << "camera " << i + 1;
+    EXPECT_LT(soft[i], 0.25 * sharp[i]) << "camera " << i + 1;
+  }
+}
+
 TEST(Zhao2011Imperfections, BadKeysNameFileAndKey) {
+  EXPECT_EQ(error_of("world:\n  imperfections:\n    auto_exposure: {time_constant: 0.5}\n"),
+            ": world.imperfections.auto_exposure.time_constant: is not modelled for the Zhao head (its high-speed "
+            "cameras run at a fixed exposure and colour balance)");
+  EXPECT_EQ(error_of("world:\n  imperfections:\n    white_balance: {time_constant: 2}\n"),
+            ": world.imperfections.white_balance.time_constant: is not modelled for the Zhao head (its high-speed "
+            "cameras run at a fixed exposure and colour balance)");
   EXPECT_EQ(error_of("world:\n  imperfections:\n    calibration: {model: lab}\n"),
-            ": world.imperfections.calibration.model: must be nominal or chessboards (got 'lab')");
+            ": world.imperfections.calibration.model: must be nominal, chessboards or report (got 'lab')");
   EXPECT_EQ(error_of("world:\n  imperfections:\n    calibration: {distortion: -0.1}\n"),
             ": world.imperfections.calibration.distortion: must be >= 0, got -0.1");
+  EXPECT_EQ(error_of("world:\n  imperfections:\n    calibration: {model: report, report: r.json, rotation: 1.0e-3}\n"),
+            ": world.imperfections.calibration.rotation: is drawn from the report's covariance with model: report (only "
+            "scale applies)");
+  EXPECT_EQ(error_of("world:\n  imperfections:\n    calibration: {rotation: 1.0e-3, report: r.json}\n"),
+            ": world.imperfections.calibration.report: is read with model: report only");
   EXPECT_EQ(error_of("world:\n  imperfections:\n    partner_link: {delay: 0.03}\n"),
             ": world.imperfections.partner_link.delay: is not modelled for the Zhao head (one computer)");
   EXPECT_EQ(error_of("world:\n  imperfections:\n    calibration: {rotation: 1.0e-3, spin: 2}\n"),
