@@ -206,10 +206,10 @@ TEST(Zhao2011Imperfections, ReportModelGivesTheControllerTheReportAndTheWorldADr
   EXPECT_EQ(calibration_figures(c)["model"], "report");
   // scale: 0, the truth is the report's calibration itself.
   std::string text = shipped_text("rotation_report.yaml");
-  const auto at = text.find("scale: 1.0");
+  const auto at = text.rfind("scale: 1.0");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 10, "scale: 0.0");
-  const auto file = text.find("calibration/head_calibration_report.json");
+  const auto file = text.rfind("calibration/head_calibration_report.json");  // the key, not the comment
   ASSERT_NE(file, std::string::npos);
   text.replace(file, 0, source);
   const Zhao2011Config zero = parse(write_config("report_zero.yaml", text));
