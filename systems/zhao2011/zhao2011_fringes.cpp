@@ -13,10 +13,11 @@
 
 namespace saccade::systems::zhao2011 {
 
-std::array<double, 4> background_fringe_pixels(const Zhao2011Config& c, int frames) {
-  if (frames < 1) throw std::invalid_argument("background_fringe_pixels: frames must be >= 1");
+namespace {
+// Adds the M0 of `frames` frames of each camera at the head pose `q` to `sum`.
+void add_fringes_at(const Zhao2011Config& c, const Eigen::Vector2d& q, int frames, std::array<double, 4>& sum) {
   model::DiagramBuilder b;
-  b.add<model::ConstantSource>("head_angles", start_angles(c), "rad");
+  b.add<model::ConstantSource>("head_angles", q, "rad");
   b.add<model::ConstantSource>("head_rates", Eigen::VectorXd::Zero(2), "rad/s");
   const auto head = c.world_head ? c.world_head : std::make_shared<const model::optics::CameraHead>(c.head->head);
   const auto renderer = scene_renderer(c, false);
@@ -30,7 +31,6 @@ std::array<double, 4> background_fringe_pixels(const Zhao2011Config& c, int fram
   std::vector<model::PortLocator> ports;
   for (int i = 1; i <= 4; ++i) ports.push_back(sim.diagram().output_locator(fmt::format("camera_{}.frame", i)));
   const estimation::BayerHueFrontEnd front_end(c.vision.thresholds, c.vision.pattern, c.vision.width, c.vision.height);
-  std::array<double, 4> sum{};
   int seen = 0;
   sim.add_monitor(model::Period{c.frame_period, 0.0}, ports, [&](double, const model::DiagramContext& ctx) {
     if (seen >= frames) return;
@@ -46,7 +46,18 @@ std::array<double, 4> background_fringe_pixels(const Zhao2011Config& c, int fram
   });
   sim.advance_to((frames - 0.5) * c.frame_period);
   if (seen != frames) throw std::logic_error("background_fringe_pixels: frame count");
-  for (double& s : sum) s /= frames;
+}
+}  // namespace
+
+std::array<double, 4> background_fringe_pixels(const Zhao2011Config& c, int frames, double spread) {
+  if (frames < 1) throw std::invalid_argument("background_fringe_pixels: frames must be >= 1");
+  if (!(spread >= 0.0)) throw std::invalid_argument("background_fringe_pixels: spread must be >= 0");
+  std::array<double, 4> sum{};
+  const Eigen::Vector2d q0 = start_angles(c);
+  for (int a = -1; a <= 1; ++a) {
+    for (int e = -1; e <= 1; ++e) add_fringes_at(c, q0 + spread * Eigen::Vector2d(a, e), frames, sum);
+  }
+  for (double& s : sum) s /= 9.0 * frames;
   return sum;
 }
 

@@ -12,11 +12,13 @@
 
 namespace saccade::systems::zhao2011 {
 
-/// Per camera (index = number - 1) the mean over `frames` frames (each its own sensor noise) of
-/// M0 (eq. (9)) over the whole frame, rendered by the system's camera blocks through the world's
-/// head at the run's start angles (start_angles), with the config's background, light, optics
-/// and noise and without the flower.
-/// @throws std::invalid_argument if frames < 1.
-[[nodiscard]] std::array<double, 4> background_fringe_pixels(const Zhao2011Config& c, int frames = 10);
+/// Per camera (index = number - 1) the mean of M0 (eq. (9)) over the whole frame, over a 3 x 3
+/// grid of head poses, the run's start angles (start_angles) + {-spread, 0, spread} in pan and
+/// in tilt (which patch edges a camera sees depends on where it looks: one pose is one sample of
+/// the background), `frames` frames each (each its own sensor noise). Rendered by the system's
+/// camera blocks through the world's head, with the config's background, light, optics and noise
+/// and without the flower.
+/// @throws std::invalid_argument if frames < 1 or spread < 0.
+[[nodiscard]] std::array<double, 4> background_fringe_pixels(const Zhao2011Config& c, int frames = 4, double spread = 0.1);
 
 }  // namespace saccade::systems::zhao2011

@@ -243,16 +243,19 @@ world:
     EXPECT_FALSE(camera_render_settings(ideal, i).optical_filter.enabled()) << i;
   }
   // The shipped optics config against the ideal one, on the background alone (eq. (8)'s pixels
-  // at the patch edges, 4 frames): the OLPF takes most of the 12 mm cameras' demosaic fringes
-  // (measured 22.8 -> 1.9 and 24.5 -> 2.4 over 10 frames); camera 1's count does not fall
-  // (16.9 -> 21.4: the blend of two non-red patches across an edge can be red, docs/zhao2011.md
-  // section 12).
+  // at the patch edges, two frames per pose of the 3 x 3 grid): the OLPF removes part of the
+  // demosaic fringes in every camera, a third of them overall (docs/zhao2011.md section 12 has
+  // the summary's figures: 28.0, 11.3, 16.1, 18.2 -> 18.4, 8.9, 9.6, 9.4 pixels).
   const Zhao2011Config optics = parse(std::string(SACCADE_SOURCE_DIR) + "/configs/zhao2011/rotation_optics.yaml");
-  const auto sharp = background_fringe_pixels(ideal, 4), soft = background_fringe_pixels(optics, 4);
-  for (std::size_t i = 2; i < 4; ++i) {
-    EXPECT_GT(sharp[i], 10.0) << "camera " << i + 1;
-    EXPECT_LT(soft[i], 0.25 * sharp[i]) << "camera " << i + 1;
+  const auto sharp = background_fringe_pixels(ideal, 2), soft = background_fringe_pixels(optics, 2);
+  double sharp_total = 0.0, soft_total = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_GT(sharp[i], 5.0) << "camera " << i + 1;
+    EXPECT_LT(soft[i], sharp[i]) << "camera " << i + 1;
+    sharp_total += sharp[i];
+    soft_total += soft[i];
   }
+  EXPECT_LT(soft_total, 0.8 * sharp_total);
 }
 
 TEST(Zhao2011Imperfections, BadKeysNameFileAndKey) {
