@@ -8,7 +8,10 @@
 //   model: chessboards  the head `saccade identify cameras`' pipeline finds on chessboard views
 //                       rendered through the true head (identification/calibration/
 //                       head_chessboard_calibration.hpp), applied to the config's head as a
-//                       calibration file is: what a lab's controller would hold.
+//                       calibration file is: what a lab's controller would hold, or
+//   model: report       the calibration of an `identify cameras` report (its `report:` file),
+//                       the world a rig drawn from the report's parameter covariance
+//                       (identification/calibration/calibration_covariance.hpp).
 // The illumination (window, gradient) and the optics (lens PSF, OLPF) are read here with the
 // other keys and applied where the cameras are built (scene_renderer, camera_render_settings).
 // The command link, the partner link, auto exposure and white balance have no counterpart on
@@ -27,7 +30,8 @@ namespace saccade::systems::zhao2011 {
 
 /// Reads world.imperfections into c.imperfections (after the camera: the readout's and the
 /// latency's grids are the frame's) and sets c.world_head (the true head) and,
-/// for model: chessboards, c.head (the calibrated one) and c.chessboard_calibration. With the
+/// for model: chessboards, c.head (the calibrated one) and c.chessboard_calibration (for model:
+/// report, c.head the report's and c.calibration_report). With the
 /// section absent or all off, c.world_head is c.head's head and nothing else changes.
 /// @throws model::config::ConfigError naming file and key (a value out of range, an
 ///         imperfection not modelled for this system, a calibration that fails).
