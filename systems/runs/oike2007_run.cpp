@@ -241,7 +241,7 @@ class Oike2007Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = oike::OikeSystemConfig::from_yaml(doc.root());
-      check_run_imperfections(doc.root(), system_.imperfections, ImperfectionSystem::kOike2007);
+      check_run_imperfections(doc.root(), system_.imperfections);
       // On hardware a frame's age comes from its stamp (exposure_angles_<side>); the
       // simulation's model of a known grabber latency is not wired into this boundary.
       if (system_.camera_latency.frame_latency > 0.0) {
@@ -583,7 +583,7 @@ class Oike2007Run final : public LoopRun {
     if (world_) {
       const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
       const oike::OikeSystemConfig wc = oike::OikeSystemConfig::from_yaml(doc.root());
-      check_run_imperfections(doc.root(), wc.imperfections, ImperfectionSystem::kOike2007);
+      check_run_imperfections(doc.root(), wc.imperfections);
       const oike::OikeScene scene = oike::OikeScene::from_yaml(doc.root().child("scene"), duration_);
       const Eigen::Vector3d p0 = scene.trajectory->at(0.0).p_W;
       for (int i = 0; i < 2; ++i) {

@@ -87,8 +87,7 @@ std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigN
 
 }  // namespace
 
-void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w,
-                             ImperfectionSystem system) {
+void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w) {
   const auto world = root.optional_child("world");
   const auto imp = world ? world->optional_child("imperfections") : std::nullopt;
   if (!imp) return;
@@ -105,15 +104,6 @@ void check_run_imperfections(const model::config::ConfigNode& root, const model:
       "(saccade simulate models it)";
   if (w.drive.backlash > 0.0) imp->fail("drive.backlash", kDrive);
   if (w.drive.dead_band > 0.0) imp->fail("drive.dead_band", kDrive);
-  if (system != ImperfectionSystem::kZhao2011) return;
-  constexpr const char* kZhaoLight =
-      "is not rendered for Zhao et al.'s cameras (their render blocks do not read it, docs/imperfections.md), so the "
-      "run's simulated world cannot either";
-  const auto& l = w.lighting;
-  if (l.illumination.enabled()) imp->fail("illumination", kZhaoLight);
-  if (l.auto_exposure.enabled()) imp->fail("auto_exposure", kZhaoLight);
-  if (l.white_balance.enabled()) imp->fail("white_balance", kZhaoLight);
-  if (l.optics.enabled()) imp->fail("optics", kZhaoLight);
 }
 
 WorldConfig WorldConfig::from_yaml(const model::config::ConfigNode& node) {

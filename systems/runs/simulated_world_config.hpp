@@ -69,22 +69,17 @@ using PlatformAngleMap = std::map<std::string, std::shared_ptr<const hw::sim::Pa
 /// Zoom-focus device name -> the true positions of that simulated lens.
 using LensPositionMap = std::map<std::string, std::shared_ptr<const hw::sim::LensPositionProvider>>;
 
-/// Which paper a world.imperfections section belongs to (what its simulate models).
-enum class ImperfectionSystem { kOike2007, kZhao2011 };
-
 /// Refuses what of `w` (read from paper config `root` by its paper's reader) a `saccade run`
 /// cannot model, naming the key and why (`FILE: world.imperfections.KEY: ...`):
 ///   pan_tilt_readout, command_link   the controller reads and commands the unit through its
 ///                                    real driver: the readout's resolution and delay and the
 ///                                    command latency are the protocol's and the link's;
-///   drive                            the device simulators (hw/devsim) have no play or dead band;
-///   illumination, auto_exposure, white_balance, optics (Zhao et al.)   Zhao's render blocks do
-///                                    not render them (docs/imperfections.md), so neither can
-///                                    the run's world.
+///   drive                            the device simulators (hw/devsim) have no play or dead band.
+/// Both papers' worlds render the camera side (timing, illumination, optics; auto exposure where
+/// the paper's reader accepts it) through the simulation's own functions.
 /// A section whose values are all off passes: it is today's run.
 /// @throws model::config::ConfigError.
-void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w,
-                             ImperfectionSystem system);
+void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w);
 
 /// Loads the paper config and builds the world. `duration` [s] bounds tabulated trajectories
 /// (Oike et al.'s pendulum); `epoch` is the clock time at which scene time is 0.

@@ -206,7 +206,7 @@ class Zhao2011Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = zhao2011::parse_zhao2011_config(doc.root());
-      check_run_imperfections(doc.root(), system_.imperfections, ImperfectionSystem::kZhao2011);
+      check_run_imperfections(doc.root(), system_.imperfections);
     }
     const std::vector<std::string> camera_names(zhao2011::kCameraNames.begin(), zhao2011::kCameraNames.end());
     camera_set_ = hw::read_camera_set_config(root, camera_names, "Zhao et al.'s four heads");
@@ -225,7 +225,7 @@ class Zhao2011Run final : public LoopRun {
       const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
       if (doc.root().get<std::string>("experiment") == "zhao2011") {
         truth_ = zhao2011::parse_zhao2011_config(doc.root());
-        check_run_imperfections(doc.root(), truth_->imperfections, ImperfectionSystem::kZhao2011);
+        check_run_imperfections(doc.root(), truth_->imperfections);
         start_angles_ = zhao2011::start_angles(*truth_);
       }
     }

@@ -92,17 +92,21 @@ TEST(RunImperfections, WhatTheRunCannotModelIsRefusedNamingTheKeyAndWhy) {
   std::filesystem::remove_all(dir);
 }
 
-// Zhao et al.'s render blocks do not render the lighting keys, so its run's world refuses them.
-TEST(RunImperfections, ZhaoRefusesTheLightingItsCamerasDoNotRender) {
+// Zhao et al.'s world renders the light and the optics (zhao2011::scene_renderer and
+// world_camera_render_settings, which the run's sim: cameras use too), so its run accepts them;
+// the cameras' fixed exposure refuses auto exposure in the system's own reader.
+TEST(RunImperfections, ZhaoRunAcceptsTheLightAndOpticsItsWorldRendersAndRefusesAutoExposure) {
   const auto dir = testing::scratch_dir("run_imperfections_zhao");
   std::string scene = testing::read_text(kSrc + "/configs/zhao2011/rotation.yaml");
   scene = std::regex_replace(scene, std::regex("file: camera_head\\.yaml"), "file: " + kSrc + "/configs/zhao2011/camera_head.yaml");
-  std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    optics: {psf_sigma: 3.0e-6}\n";
   const std::string run = std::regex_replace(testing::shipped_hw_config("zhao2011_sim.yaml"),
                                              std::regex(kSrc + "/configs/zhao2011/rotation\\.yaml"), (dir / "rotation.yaml").string());
   std::ofstream(dir / "run.yaml") << run;
+  std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    optics: {psf_sigma: 3.0e-6}\n";
+  EXPECT_EQ(refusal(dir / "run.yaml"), "");
+  std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    auto_exposure: {time_constant: 0.1}\n";
   const std::string e = refusal(dir / "run.yaml");
-  EXPECT_NE(e.find("rotation.yaml: world.imperfections.optics: is not rendered for Zhao et al.'s cameras"), std::string::npos) << e;
+  EXPECT_NE(e.find("rotation.yaml: world.imperfections.auto_exposure"), std::string::npos) << e;
   std::filesystem::remove_all(dir);
 }
 
