@@ -70,7 +70,8 @@ const std::array<float, 65536>& normal_quantiles() {
 
 // DN of a normalised value v in [0, 1] under gamma 1/gamma: a 65536-entry table.
 std::vector<std::uint8_t> gamma_table(double gamma) {
-  std::vector<std::uint8_t> lut(65536);
+  // Three zero bytes after the 65536 entries: the AVX2 path gathers 4 bytes at an entry.
+  std::vector<std::uint8_t> lut(65536 + 3, 0);
   for (int i = 0; i < 65536; ++i) {
     lut[static_cast<size_t>(i)] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(i / 65535.0, 1.0 / gamma)));
   }
@@ -156,9 +157,13 @@ SACCADE_SENSOR_AVX2 void group_deviates_avx2(std::uint64_t key, std::uint64_t gr
   }
 }
 
-// photo_electrons_to_dn, 8 values at a time; returns how many it did (a multiple of 8).
+// photo_electrons_to_dn, 8 values at a time; returns how many it did (a multiple of 8). With a
+// gamma table (gamma_table(), padded) the gamma DN go straight to dn (the table's bytes gathered
+// at the indices), else the indices to index.
 SACCADE_SENSOR_AVX2 int photo_electrons_to_dn_avx2(const float* value, const float* deviate, int n, float white_e, float read2,
-                                                   float v_per_e, bool noisy, bool linear, std::uint8_t* dn, std::int32_t* index) {
+                                                   float v_per_e, bool noisy, bool linear, const std::uint8_t* gamma_lut,
+                                                   std::uint8_t* dn, std::int32_t* index) {
+  const __m256i low_byte = _mm256_set1_epi32(0xff);
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f);
   const __m256 white = _mm256_set1_ps(white_e), read = _mm256_set1_ps(read2), per_e = _mm256_set1_ps(v_per_e);
   const __m256 scale = _mm256_set1_ps(linear ? 255.0f : 65535.0f);
@@ -169,8 +174,11 @@ SACCADE_SENSOR_AVX2 int photo_electrons_to_dn_avx2(const float* value, const flo
         noisy ? _mm256_add_ps(e, _mm256_mul_ps(_mm256_sqrt_ps(_mm256_add_ps(e, read)), _mm256_loadu_ps(deviate + j))) : e;
     const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_mul_ps(ne, per_e), zero), one);
     const __m256i q = _mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(scale, v), half));
-    if (linear) {
-      const __m128i q16 = _mm_packs_epi32(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1));
+    if (linear || gamma_lut) {
+      // The DN (linear) or the table's byte at each index (4 bytes gathered, the low one kept).
+      const __m256i d =
+          linear ? q : _mm256_and_si256(_mm256_i32gather_epi32(reinterpret_cast<const int*>(gamma_lut), q, 1), low_byte);
+      const __m128i q16 = _mm_packs_epi32(_mm256_castsi256_si128(d), _mm256_extracti128_si256(d, 1));
       _mm_storel_epi64(reinterpret_cast<__m128i*>(dn + j), _mm_packus_epi16(q16, q16));
     } else {
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(index + j), q);
@@ -215,12 +223,12 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
   // arithmetic below is one straight loop the compiler vectorises (the same float operations in
   // the same order as value by value, so the DN are the same).
   static thread_local std::vector<float> value, deviate;
-  static thread_local std::vector<std::uint8_t> dn;
   static thread_local std::vector<std::int32_t> index;
   const int n = channels * roi.width;
-  value.resize(static_cast<size_t>(n));
-  deviate.assign(static_cast<size_t>(n), 0.0f);
-  dn.resize(static_cast<size_t>(n));
+  // (The deviates are read only when noisy, and then every one is written first.) value has
+  // one float more: the BGR reorder below stores 4 floats a pixel.
+  value.resize(static_cast<size_t>(n) + 1);
+  deviate.resize(static_cast<size_t>(n));
   index.resize(static_cast<size_t>(n));
   for (int r = roi.y; r < roi.y + roi.height; ++r) {
     const auto* rad = radiance.ptr<cv::Vec3f>(r);
@@ -232,10 +240,20 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
       const int channel_of[2] = {bayer_channel(s.output, r, 0), bayer_channel(s.output, r, 1)};
       for (int c = 0; c < roi.width; ++c) value[static_cast<size_t>(c)] = rad[roi.x + c][channel_of[(roi.x + c) & 1]];
     } else {
-      for (int c = 0; c < roi.width; ++c) {
-        // Output order is BGR (OpenCV's), radiance is RGB.
-        const cv::Vec3f& p = rad[roi.x + c];
-        for (int k = 0; k < 3; ++k) value[static_cast<size_t>(3 * c + k)] = p[2 - k];
+      // Output order is BGR (OpenCV's), radiance is RGB: each pixel but the row's last is one
+      // 4-float load (its R, G, B and the next pixel's R), reversed and stored at its place in
+      // value (the fourth float is overwritten by the next pixel's store).
+      const float* src = rad[roi.x].val;
+      float* dst = value.data();
+      int c = 0;
+#if defined(__SSE2__)
+      for (; c + 1 < roi.width; ++c) {
+        const __m128 rgbx = _mm_loadu_ps(src + 3 * c);
+        _mm_storeu_ps(dst + 3 * c, _mm_shuffle_ps(rgbx, rgbx, _MM_SHUFFLE(3, 0, 1, 2)));
+      }
+#endif
+      for (; c < roi.width; ++c) {
+        for (int k = 0; k < 3; ++k) dst[3 * c + k] = src[3 * c + 2 - k];
       }
     }
     if (s.has_channel_gain()) {
@@ -285,24 +303,23 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
         if (last & 3) partial_group(whole_end);
       }
     }
+    // The DN go straight to the output row (the AVX2 path also looks the gamma table up).
     int done = 0;
 #if defined(__x86_64__)
     if (cpu_has_avx2()) {
-      done = photo_electrons_to_dn_avx2(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear, dn.data(),
-                                        index.data());
+      done = photo_electrons_to_dn_avx2(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear,
+                                        linear ? nullptr : lut.data(), o, index.data());
     }
 #endif
     photo_electrons_to_dn(value.data() + done, deviate.data() + done, n - done, white_e, read2, v_per_e, noisy, linear,
-                          dn.data() + done, index.data() + done);
-    if (linear) {
-      std::copy(dn.begin(), dn.begin() + n, o);
-    } else {
+                          o + done, index.data() + done);
+    if (!linear) {
       // Plain pointers: through the uint8_t store the compiler would otherwise reload the
       // vectors' data pointers (thread_local) at every value.
       const std::uint8_t* __restrict table = lut.data();
       const std::int32_t* __restrict idx = index.data();
       std::uint8_t* __restrict dst = o;
-      for (int j = 0; j < n; ++j) dst[j] = table[idx[j]];
+      for (int j = done; j < n; ++j) dst[j] = table[idx[j]];
     }
   }
 }

@@ -154,6 +154,42 @@ TEST(Sensor, NoisyDnEqualsTheDocumentedFormulaValueByValue) {
   }
 }
 
+TEST(Sensor, NoisyGammaBgrDnEqualsTheDocumentedFormulaValueByValue) {
+  // The colour sensor's path (RGB -> BGR reorder, gamma table looked up by the vector path):
+  // value i = (row, column, channel in BGR order) of the whole image, its DN the gamma of the
+  // noisy value quantised to 16 bits, lround(255 (round(65535 v) / 65535)^(1/gamma)).
+  SensorSettings s;
+  s.width = 37;  // 111 values a row: whole 8-value vectors and a tail
+  s.height = 7;
+  s.output = SensorOutput::kBgr;
+  s.gamma = 2.2;
+  cv::Mat radiance(s.height, s.width, CV_32FC3);
+  cv::randu(radiance, -0.1, 1.3);
+  const std::uint64_t seed = 777;
+  cv::Mat out;
+  expose(s, radiance, 0.0015, seed, out);
+  ASSERT_EQ(out.type(), CV_8UC3);
+  const std::uint64_t key = mix(seed);
+  const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
+  const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
+  const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
+  for (int r = 0; r < s.height; ++r) {
+    for (int c = 0; c < s.width; ++c) {
+      for (int k = 0; k < 3; ++k) {  // k: B, G, R
+        const std::uint64_t i = (static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c)) * 3 +
+                                static_cast<std::uint64_t>(k);
+        const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
+        const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
+        const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[2 - k]) * white_e;
+        const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+        const int index = static_cast<int>(65535.0f * v + 0.5f);
+        const auto dn = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(index / 65535.0, 1.0 / s.gamma)));
+        ASSERT_EQ(out.at<cv::Vec3b>(r, c)[k], dn) << r << "," << c << "," << k;
+      }
+    }
+  }
+}
+
 TEST(Sensor, MosaicRadianceExposesLikeTheRgbImageItWasTakenFrom) {
   // The fast renderer hands a Bayer sensor one channel a pixel (its filter's).
   SensorSettings s;
