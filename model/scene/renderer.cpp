@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "model/scene/row_parallel.hpp"
+#include "model/scene/target_row_cast.hpp"
 
 namespace saccade::model::scene {
 
@@ -453,6 +454,15 @@ void SceneRenderer::composite_target(const SceneTarget& target, const TargetPlan
     const bool pinhole_rays = rays && rays->affine();
     const Eigen::Matrix3d M = pinhole_rays ? Eigen::Matrix3d(a.cwiseInverse().asDiagonal() * R * rays->K_inv())
                                            : Eigen::Matrix3d::Zero();
+    if (pinhole_rays && target_row_cast_available()) {
+      // The same rays 8 pixels at a time in float (target_row_cast.hpp).
+      const TargetInstant instant{M, o, a.cwiseInverse(), l, disc_s.head<2>(), cull2, illumination, scene_->ambient, emission};
+      for (int r = 0; r < bbox.height; ++r) {
+        target_row_cast(target.shape, instant, bbox.y + r, bbox.x, bbox.width, ss, weight, cache.layer_.ptr<float>(r),
+                        cache.alpha_.ptr<float>(r));
+      }
+      continue;
+    }
     for (int r = 0; r < bbox.height; ++r) {
       const int row = bbox.y + r;
       auto* layer = cache.layer_.ptr<cv::Vec3f>(r);
