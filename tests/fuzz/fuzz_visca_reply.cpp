@@ -17,7 +17,8 @@ namespace {
 namespace visca = saccade::hw::visca;
 
 bool same(std::span<const std::uint8_t> a, const visca::Packet& b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+  const auto v = b.view();
+  return a.size() == v.size() && std::equal(a.begin(), a.end(), v.begin());
 }
 
 void check_reply(std::span<const std::uint8_t> packet) {
