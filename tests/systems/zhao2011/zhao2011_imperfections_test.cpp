@@ -232,7 +232,8 @@ world:
       gradient: {per_metre: [0.08, 0, 0], origin: [0, 0, 2.5]}
     optics: {psf_sigma: 3.0e-6, olpf_separation: 1.0e-5}
 )"));
-  const auto& light = scene_renderer(lit)->scene().light;
+  const auto lit_renderer = scene_renderer(lit);  // kept: `light` refers into it
+  const auto& light = lit_renderer->scene().light;
   EXPECT_EQ(light.window.gain, 6.0);
   EXPECT_NEAR(light.window.direction_W.z(), 1.0 / std::sqrt(0.25 * 0.25 + 0.05 * 0.05 + 1.0), 1e-15);
   EXPECT_EQ(light.gradient.per_metre, Eigen::Vector3d(0.08, 0.0, 0.0));
