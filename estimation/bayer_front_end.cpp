@@ -1,6 +1,6 @@
-// Fused single-pass Bayer front end: row by row, the SIMD pixel screen (exact demosaic and a
-// necessary condition of eq. (8), bayer_pixel_screen.hpp), then eq. (8) exactly on the pixels
-// it keeps, accumulated into the moments; the exhaustive mode decides every pixel one by one.
+// Fused single-pass Bayer front end: the SIMD pixel screen's frame kernel (exact demosaic, a
+// necessary condition of eq. (8), eq. (8) exactly on the pixels it keeps and the sums of
+// eq. (9)-(12), bayer_pixel_screen.hpp); the exhaustive mode decides every pixel one by one.
 #include "estimation/bayer_front_end.hpp"
 
 #include <algorithm>
@@ -94,39 +94,17 @@ void BayerHueFrontEnd::scan(const cv::Mat& bayer, Visit&& visit) const noexcept 
     }
     return;
   }
-  screen_rows(bayer, [&](int y, const internal::Survivor* survivors, int count) {
-    for (int i = 0; i < count; ++i) {
-      const internal::Survivor& s = survivors[i];
-      visit(static_cast<int>(s.x), y, table_.accepts(s.r, s.g, s.b));  // Zhao et al., eq. (8)
-    }
-  });
-}
-
-template <typename VisitRow>
-void BayerHueFrontEnd::screen_rows(const cv::Mat& bayer, VisitRow&& visit_row) const noexcept {
-  const internal::ScreenKernels& kernels = internal::screen_kernels();
-  const int n = width_ / 2;
-  // Even- and odd-column planes of three pixel rows (a ring indexed by y mod 3), padded for the
-  // kernels' neighbour loads; zeroed so that no load reads indeterminate bytes.
-  constexpr int kStride = kMaxWidth / 2 + 2 * internal::kPlanePad;
-  alignas(64) std::uint8_t storage[3][2][kStride];
-  std::memset(storage, 0, sizeof(storage));
-  const auto plane = [&storage](int y, int parity) { return storage[y % 3][parity] + internal::kPlanePad; };
-  const auto fill = [&](int y) { kernels.deinterleave(bayer.ptr<std::uint8_t>(y), n, plane(y, 0), plane(y, 1)); };
-  internal::Survivor survivors[kMaxWidth];
-  fill(0);
-  fill(1);
-  for (int y = 0; y < height_; ++y) {
-    if (y >= 1 && y + 1 < height_) {
-      fill(y + 1);
-    }
-    // Reflect-101 beyond the top and bottom rows.
-    const int above = y > 0 ? y - 1 : 1;
-    const int below = y + 1 < height_ ? y + 1 : height_ - 2;
-    const std::uint8_t* const rows[3][2] = {
-        {plane(above, 0), plane(above, 1)}, {plane(y, 0), plane(y, 1)}, {plane(below, 0), plane(below, 1)}};
-    visit_row(y, survivors, kernels.screen_row(screen_, rows, n, y & 1, survivors));
-  }
+  struct Context {
+    const HueDecisionTable* table;
+    Visit* visit;
+  } context{&table_, &visit};
+  internal::screen_kernels().survivors(
+      screen_, bayer.ptr<std::uint8_t>(0), static_cast<std::ptrdiff_t>(bayer.step[0]), width_, height_,
+      [](void* c, int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+        const Context& ctx = *static_cast<const Context*>(c);
+        (*ctx.visit)(x, y, ctx.table->accepts(r, g, b));  // Zhao et al., eq. (8)
+      },
+      &context);
 }
 
 FrontEndStatus BayerHueFrontEnd::process(const cv::Mat& bayer, ImageMoments& out) const noexcept {
@@ -136,30 +114,14 @@ FrontEndStatus BayerHueFrontEnd::process(const cv::Mat& bayer, ImageMoments& out
   if (bayer.cols != width_ || bayer.rows != height_) {
     return FrontEndStatus::kWrongSize;
   }
+  if (mode_ == ScreenMode::kScreened) {
+    out = internal::screen_kernels().moments(screen_, table_, bayer.ptr<std::uint8_t>(0),
+                                             static_cast<std::ptrdiff_t>(bayer.step[0]), width_, height_);
+    return FrontEndStatus::kOk;
+  }
   ImageMoments m;
   const int last_x = width_ - 1;
   const int last_y = height_ - 1;
-  if (mode_ == ScreenMode::kScreened) {
-    // The same sums row by row: a row's count and column sum in ints, Y and the border once a row.
-    screen_rows(bayer, [&](int y, const internal::Survivor* survivors, int count) {
-      int row_m0 = 0;
-      int row_mx = 0;
-      int row_ends = 0;  // selected pixels at X = 0 or X = W - 1
-      for (int i = 0; i < count; ++i) {
-        const internal::Survivor& s = survivors[i];
-        const int one = table_.accepts(s.r, s.g, s.b) ? 1 : 0;  // Zhao et al., eq. (8)
-        row_m0 += one;
-        row_mx += one * s.x;
-        row_ends += one & static_cast<int>(s.x == 0 || s.x == last_x);
-      }
-      m.m0 += row_m0;                                     // eq. (9)
-      m.mx += row_mx;                                     // eq. (10)
-      m.my += static_cast<std::int64_t>(row_m0) * y;
-      m.n_b += (y == 0 || y == last_y) ? row_m0 : row_ends;  // eq. (12)
-    });
-    out = m;
-    return FrontEndStatus::kOk;
-  }
   scan(bayer, [&m, last_x, last_y](int x, int y, bool b) {
     const int one = b ? 1 : 0;
     m.m0 += one;      // Zhao et al., eq. (9)

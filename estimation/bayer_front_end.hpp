@@ -56,7 +56,7 @@ enum class FrontEndStatus {
 class BayerHueFrontEnd {
  public:
   /// Largest supported frame width [px] (row buffers live on the stack).
-  static constexpr int kMaxWidth = 2048;
+  static constexpr int kMaxWidth = internal::kMaxScreenWidth;
 
   /// @param thresholds eq. (8) parameters
   /// @param pattern colour filter layout of the sensor
@@ -90,10 +90,6 @@ class BayerHueFrontEnd {
   /// the screen keeps (every pixel in kExhaustive mode); B = 0 everywhere else.
   template <typename Visit>
   void scan(const cv::Mat& bayer, Visit&& visit) const noexcept;
-  /// kScreened's pass: calls visit_row(y, survivors, count) for every row with the pixels the
-  /// screen keeps there (their exact colour; eq. (8) still to decide).
-  template <typename VisitRow>
-  void screen_rows(const cv::Mat& bayer, VisitRow&& visit_row) const noexcept;
   /// eq. (8) for pixel (x, y) (any pixel; reflect-101 at the frame border).
   bool selected(const cv::Mat& bayer, int x, int y) const noexcept;
   /// 0 = R, 1 = G, 2 = B at pixel (x, y).

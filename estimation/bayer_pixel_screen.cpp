@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -130,6 +131,44 @@ bool screen_passes(const ScreenSetup& setup, int r, int g, int b) noexcept {
   return false;
 }
 
+namespace {
+
+// Sums the pixels eq. (8) selects into eq. (9), (10) and (12), row by row: a row's count and
+// column sum in ints, Y and the border once a row.
+struct MomentsSink {
+  MomentsSink(const HueDecisionTable& t, int width, int height) : table(t), last_x(width - 1), last_y(height - 1) {}
+
+  void survivor(int x, int /*y*/, std::uint8_t r, std::uint8_t g, std::uint8_t b) noexcept {
+    const int one = table.accepts(r, g, b) ? 1 : 0;  // Zhao et al., eq. (8)
+    row_m0 += one;
+    row_mx += one * x;
+    row_ends += one & static_cast<int>(x == 0 || x == last_x);  // selected pixels at X = 0 or W - 1
+  }
+  void end_row(int y) noexcept {
+    moments.m0 += row_m0;                                                  // eq. (9)
+    moments.mx += row_mx;                                                  // eq. (10)
+    moments.my += static_cast<std::int64_t>(row_m0) * y;                   // eq. (10)
+    moments.n_b += (y == 0 || y == last_y) ? row_m0 : row_ends;            // eq. (12)
+    row_m0 = row_mx = row_ends = 0;
+  }
+
+  const HueDecisionTable& table;
+  int last_x, last_y;
+  int row_m0 = 0, row_mx = 0, row_ends = 0;
+  ImageMoments moments;
+};
+
+// Hands every survivor to a callback.
+struct VisitSink {
+  void survivor(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) { visit(context, x, y, r, g, b); }
+  void end_row(int /*y*/) noexcept {}
+
+  SurvivorFn visit;
+  void* context;
+};
+
+}  // namespace
+
 #if defined(SACCADE_SCREEN_X86)
 
 namespace sse2 {
@@ -141,7 +180,7 @@ inline void store(std::uint8_t* p, Vec v) { _mm_storeu_si128(reinterpret_cast<__
 inline Vec set1(int v) { return _mm_set1_epi8(static_cast<char>(v)); }
 inline Vec avg(Vec a, Vec b) { return _mm_avg_epu8(a, b); }
 inline Vec subs(Vec a, Vec b) { return _mm_subs_epu8(a, b); }
-inline Vec min8(Vec a, Vec b) { return _mm_min_epu8(a, b); }
+inline Vec adds(Vec a, Vec b) { return _mm_adds_epu8(a, b); }
 inline Vec max8(Vec a, Vec b) { return _mm_max_epu8(a, b); }
 inline Vec and_(Vec a, Vec b) { return _mm_and_si128(a, b); }
 inline Vec or_(Vec a, Vec b) { return _mm_or_si128(a, b); }
@@ -176,7 +215,7 @@ SACCADE_KERNEL_TARGET inline void store(std::uint8_t* p, Vec v) {
 SACCADE_KERNEL_TARGET inline Vec set1(int v) { return _mm256_set1_epi8(static_cast<char>(v)); }
 SACCADE_KERNEL_TARGET inline Vec avg(Vec a, Vec b) { return _mm256_avg_epu8(a, b); }
 SACCADE_KERNEL_TARGET inline Vec subs(Vec a, Vec b) { return _mm256_subs_epu8(a, b); }
-SACCADE_KERNEL_TARGET inline Vec min8(Vec a, Vec b) { return _mm256_min_epu8(a, b); }
+SACCADE_KERNEL_TARGET inline Vec adds(Vec a, Vec b) { return _mm256_adds_epu8(a, b); }
 SACCADE_KERNEL_TARGET inline Vec max8(Vec a, Vec b) { return _mm256_max_epu8(a, b); }
 SACCADE_KERNEL_TARGET inline Vec and_(Vec a, Vec b) { return _mm256_and_si256(a, b); }
 SACCADE_KERNEL_TARGET inline Vec or_(Vec a, Vec b) { return _mm256_or_si256(a, b); }
@@ -210,7 +249,7 @@ inline void store(std::uint8_t* p, Vec v) { *p = v; }
 inline Vec set1(int v) { return static_cast<Vec>(v); }
 inline Vec avg(Vec a, Vec b) { return static_cast<Vec>((a + b + 1) >> 1); }
 inline Vec subs(Vec a, Vec b) { return static_cast<Vec>(a > b ? a - b : 0); }
-inline Vec min8(Vec a, Vec b) { return a < b ? a : b; }
+inline Vec adds(Vec a, Vec b) { return static_cast<Vec>(a + b > 255 ? 255 : a + b); }
 inline Vec max8(Vec a, Vec b) { return a > b ? a : b; }
 inline Vec and_(Vec a, Vec b) { return static_cast<Vec>(a & b); }
 inline Vec or_(Vec a, Vec b) { return static_cast<Vec>(a | b); }
@@ -229,13 +268,13 @@ inline void deinterleave_block(const std::uint8_t* raw, std::uint8_t* e, std::ui
 #endif
 
 const ScreenKernels& sse2_screen_kernels() noexcept {
-  static const ScreenKernels kernels{&sse2::deinterleave, &sse2::screen_row, "sse2"};
+  static const ScreenKernels kernels{&sse2::frame_moments, &sse2::frame_survivors, "sse2"};
   return kernels;
 }
 
 const ScreenKernels& screen_kernels() noexcept {
 #if defined(SACCADE_SCREEN_X86)
-  static const ScreenKernels avx2_kernels{&avx2::deinterleave, &avx2::screen_row, "avx2"};
+  static const ScreenKernels avx2_kernels{&avx2::frame_moments, &avx2::frame_survivors, "avx2"};
   static const bool has_avx2 = __builtin_cpu_supports("avx2") != 0;
   return has_avx2 ? avx2_kernels : sse2_screen_kernels();
 #else

@@ -7,10 +7,12 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "estimation/hue_decision_table.hpp"
 #include "estimation/hue_segmentation.hpp"
+#include "estimation/image_moments.hpp"
 
 namespace saccade::estimation::internal {
 
@@ -54,30 +56,32 @@ ScreenSetup make_screen_setup(const HueThresholds& thresholds, const HueDecision
 /// Whether one colour passes the necessary condition (scalar form of the SIMD test).
 bool screen_passes(const ScreenSetup& setup, int r, int g, int b) noexcept;
 
-/// A pixel kept by the screen: its column and its exact demosaiced colour.
-struct Survivor {
-  std::int32_t x;
-  std::uint8_t r, g, b;
-};
+/// Largest frame width [px] the kernels take (their row planes live on the stack).
+inline constexpr int kMaxScreenWidth = 2048;
 
-/// Lanes of padding a plane row needs on each side (loads of index -1 .. n + kPlanePad - 1).
+/// Lanes of padding a plane row has on each side (loads of index -1 .. n + kPlanePad - 1).
 inline constexpr int kPlanePad = 64;
 
-/// Splits one raw row of 2 n pixels into its even columns e[0..n) and odd columns o[0..n), and
-/// writes the reflect-101 neighbours o[-1] = o[0] and e[n] = e[n - 1] (pixel columns -1 and 2n).
-using DeinterleaveFn = void (*)(const std::uint8_t* raw, int n, std::uint8_t* e, std::uint8_t* o);
+/// Receives one pixel the screen keeps: column x, row y and its exact demosaiced colour.
+using SurvivorFn = void (*)(void* context, int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b);
 
-/// Screens one pixel row of row parity `row_parity`: planes[r][p] are the even (p = 0) and odd
-/// (p = 1) column planes of the rows above (r = 0), this one (r = 1) and below (r = 2), each
-/// written by the deinterleave function (reflect-101 rows at the frame's top and bottom are the
-/// caller's). Writes the survivors to out (room for 2 n; block by block, even columns first) and
-/// returns how many.
-using ScreenRowFn = int (*)(const ScreenSetup& setup, const std::uint8_t* const (&planes)[3][2], int n,
-                            int row_parity, Survivor* out);
+/// The screened front end on one frame (even width in [4, kMaxScreenWidth], even height >= 4,
+/// rows `step` bytes apart, colour layout setup.colour): every pixel row is demosaiced exactly
+/// in SIMD lanes, the pixels failing the necessary condition are dropped, eq. (8) (`table`,
+/// the same thresholds as setup) decides the rest, and the selected pixels are summed into
+/// eq. (9), (10) and (12).
+using FrameMomentsFn = ImageMoments (*)(const ScreenSetup& setup, const HueDecisionTable& table,
+                                        const std::uint8_t* frame, std::ptrdiff_t step, int width, int height);
+
+/// The same screen on one frame, handing every pixel it keeps to visit (rows in order; within a
+/// row block by block of 2 kLanes pixels, even columns first). The inspectable path: tests and
+/// BayerHueFrontEnd::binary_image.
+using FrameSurvivorsFn = void (*)(const ScreenSetup& setup, const std::uint8_t* frame, std::ptrdiff_t step,
+                                  int width, int height, SurvivorFn visit, void* context);
 
 struct ScreenKernels {
-  DeinterleaveFn deinterleave;
-  ScreenRowFn screen_row;
+  FrameMomentsFn moments;
+  FrameSurvivorsFn survivors;
   const char* isa;  ///< "avx2" or "sse2"
 };
 

@@ -1,11 +1,18 @@
 // Body of the pixel screen's SIMD kernels (bayer_pixel_screen.hpp), included by
 // bayer_pixel_screen.cpp once per instruction set inside a namespace that defines
-//   Vec, kLanes, load(p), store(p, v), set1(int), avg(a, b), subs(a, b),
-//   min8(a, b), max8(a, b), and_(a, b), or_(a, b), xor_(a, b), sub8(a, b), nonzero_bits(v),
+//   Vec, kLanes, load(p), store(p, v), set1(int), avg(a, b), subs(a, b), adds(a, b),
+//   max8(a, b), and_(a, b), or_(a, b), xor_(a, b), sub8(a, b), nonzero_bits(v),
 //   any_nonzero(v) (whether some lane is non-zero; one vptest with AVX2),
 //   deinterleave_block(raw, e, o) (2 kLanes raw bytes -> kLanes even, kLanes odd)
-// and SACCADE_KERNEL_TARGET (the target attribute of every function here).
+// and SACCADE_KERNEL_TARGET (the target attribute of every function here), after the sinks
+// (MomentsSink, VisitSink) of bayer_pixel_screen.cpp.
 // No include guard: meant to be included more than once.
+//
+// One call runs a whole frame: the rows are split into even/odd column planes one row ahead
+// (a ring of three rows in L1), and every pixel row is screened block by block (kLanes even and
+// kLanes odd columns); the blocks with a survivor get their exact colours and hand each
+// survivor to the sink. The constants are set once a frame, not once a row: a 512-pixel row is
+// only 8 AVX2 blocks.
 
 // Exact (a + b + c + d + 2) >> 2 from rounded byte averages. With x = avg(a, b) and
 // y = avg(c, d) (each (s + 1) >> 1, s the pair's sum), avg(x, y) is the exact value or one more:
@@ -19,7 +26,7 @@ SACCADE_KERNEL_TARGET inline Vec mean4_exact(Vec a, Vec b, Vec c, Vec d) {
   return sub8(avg(x, y), correction);
 }
 
-SACCADE_KERNEL_TARGET void deinterleave(const std::uint8_t* raw, int n, std::uint8_t* e, std::uint8_t* o) {
+SACCADE_KERNEL_TARGET inline void deinterleave(const std::uint8_t* raw, int n, std::uint8_t* e, std::uint8_t* o) {
   int i = 0;
   for (; i + kLanes <= n; i += kLanes) {
     deinterleave_block(raw + 2 * i, e + i, o + i);
@@ -39,35 +46,46 @@ constexpr int kSiteB = 2;
 constexpr int kSiteGRow = 3;  // G in an R row: horizontal pair R, vertical pair B
 constexpr int kSiteGBow = 4;  // G in a B row: horizontal pair B, vertical pair R
 
-// The screen's constants as vectors (bayer_pixel_screen.hpp, ScreenGroup). On the screen's
-// approximate colours (a 4-sample mean one level high at most) each bound x_c - x_o >= k is
-// tested as x_c - x_o >= k - 1, i.e. subs(subs(x_c, x_o), k - 2) != 0, for k >= 2. A bound
-// with k < 2 is dropped by testing it against a zero channel (mask 0, constant 0): then it reads
-// x_c >= 1, which V (x_c >= v_min >= 1) implies.
+// The screen's constants as vectors (bayer_pixel_screen.hpp, ScreenGroup). The screen's
+// colours are approximate (a 4-sample mean one level high at most, every other value exact), so
+// each bound x_c - x_o >= k is tested as x_c - x_o >= k - 1 and V as x_c >= v_min; together
+//   x_c > T = max(v_min - 1, x_o0 + k0 - 2, x_o1 + k1 - 2),  i.e.  subs(x_c, T) != 0,
+// with the sums saturating at 255 (then no x_c passes, as none can). For k >= 2 the term is
+// adds(x_o, k - 2) (kLean: every term of every group is of that form); for k < 2 it is
+// subs(x_o, 2 - k), which cannot wrap below 0 (and 0 <= v_min - 1 anyway).
 struct GroupVec {
-  Vec v_floor, mask0, k0, mask1, k1;
+  Vec v_floor;   // v_min - 1
+  Vec add0, sub0, add1, sub1;  // x_o + add - sub, saturating (add or sub is 0)
 };
 
+template <bool kLean>
+SACCADE_KERNEL_TARGET inline Vec term(Vec x, Vec add, Vec sub) {
+  if constexpr (kLean) {
+    return adds(x, add);
+  } else {
+    return subs(adds(x, add), sub);
+  }
+}
+
 // Nonzero lanes: the colour passes the group (approximate form, see GroupVec).
+template <bool kLean>
 SACCADE_KERNEL_TARGET inline Vec group_pass(const GroupVec& gv, Vec top, Vec o0, Vec o1) {
-  const Vec v = subs(top, gv.v_floor);
-  const Vec c0 = subs(subs(top, and_(o0, gv.mask0)), gv.k0);
-  const Vec c1 = subs(subs(top, and_(o1, gv.mask1)), gv.k1);
-  return min8(v, min8(c0, c1));
+  const Vec floor = max8(gv.v_floor, max8(term<kLean>(o0, gv.add0, gv.sub0), term<kLean>(o1, gv.add1, gv.sub1)));
+  return subs(top, floor);
 }
 
 // kGroups: bit c set if the group of largest channel c is in use (groups[c] then holds it).
-template <int kGroups>
+template <int kGroups, bool kLean>
 SACCADE_KERNEL_TARGET inline Vec screen_pass(const GroupVec* groups, Vec r, Vec g, Vec b) {
   Vec any = set1(0);
   if constexpr ((kGroups & 1) != 0) {
-    any = max8(any, group_pass(groups[0], r, g, b));
+    any = group_pass<kLean>(groups[0], r, g, b);
   }
   if constexpr ((kGroups & 2) != 0) {
-    any = max8(any, group_pass(groups[1], g, r, b));
+    any = or_(any, group_pass<kLean>(groups[1], g, r, b));
   }
   if constexpr ((kGroups & 4) != 0) {
-    any = max8(any, group_pass(groups[2], b, r, g));
+    any = or_(any, group_pass<kLean>(groups[2], b, r, g));
   }
   return any;
 }
@@ -87,18 +105,12 @@ SACCADE_KERNEL_TARGET inline void site_rgb(Vec own, Vec hor, Vec vert, Vec g4, V
   }
 }
 
-template <int kSite0, int kSite1, int kGroups>
-SACCADE_KERNEL_TARGET int screen_row_sites(const ScreenSetup& setup, const std::uint8_t* const (&planes)[3][2], int n,
-                                           Survivor* out) {
-  GroupVec groups[3];
-  for (int k = 0; k < setup.group_count; ++k) {
-    const ScreenGroup& s = setup.groups[static_cast<std::size_t>(k)];
-    const bool use0 = s.k[0] >= 2;
-    const bool use1 = s.k[1] >= 2;
-    // Others in the order group_pass gets them: R's are (G, B), G's (R, B), B's (R, G).
-    groups[s.channel] = GroupVec{set1(s.v_min - 1), set1(use0 ? 0xFF : 0), set1(use0 ? s.k[0] - 2 : 0),
-                                 set1(use1 ? 0xFF : 0), set1(use1 ? s.k[1] - 2 : 0)};
-  }
+// Screens pixel row y: planes[r][p] are the even (p = 0) and odd (p = 1) column planes of the
+// rows above (r = 0), this one (r = 1) and below (r = 2). Calls sink.survivor(x, y, r, g, b) for
+// each pixel kept (block by block, even columns first) with its exact colour, then sink.end_row(y).
+template <int kSite0, int kSite1, int kGroups, bool kLean, typename Sink>
+SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const std::uint8_t* const (&planes)[3][2],
+                                                   int n, int y, Sink& sink) {
   const std::uint8_t* e_above = planes[0][0];
   const std::uint8_t* o_above = planes[0][1];
   const std::uint8_t* e_here = planes[1][0];
@@ -107,7 +119,6 @@ SACCADE_KERNEL_TARGET int screen_row_sites(const ScreenSetup& setup, const std::
   const std::uint8_t* o_below = planes[2][1];
   constexpr bool kRb0 = kSite0 == kSiteR || kSite0 == kSiteB;
   constexpr bool kRb1 = kSite1 == kSiteR || kSite1 == kSiteB;
-  int count = 0;
   for (int i = 0; i < n; i += kLanes) {
     // Even columns 2i: horizontal pair o[i - 1], o[i]; vertical pair e_above[i], e_below[i];
     // diagonals o_above/o_below[i - 1], [i]. Odd columns 2i + 1: horizontal e[i], e[i + 1];
@@ -137,9 +148,9 @@ SACCADE_KERNEL_TARGET int screen_row_sites(const ScreenSetup& setup, const std::
     Vec r0, g0, b0, r1, g1, b1;
     site_rgb<kSite0>(eh0, hor0, vert0, g4_0, other4_0, r0, g0, b0);
     site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
-    const Vec pass0 = screen_pass<kGroups>(groups, r0, g0, b0);
-    const Vec pass1 = screen_pass<kGroups>(groups, r1, g1, b1);
-    if (!any_nonzero(or_(pass0, pass1))) {
+    const Vec pass0 = screen_pass<kGroups, kLean>(groups, r0, g0, b0);
+    const Vec pass1 = screen_pass<kGroups, kLean>(groups, r1, g1, b1);
+    if (__builtin_expect(!any_nonzero(or_(pass0, pass1)), 1)) {
       continue;  // the common case: no pixel of the block passes
     }
     std::uint64_t bits0 = nonzero_bits(pass0);
@@ -170,42 +181,103 @@ SACCADE_KERNEL_TARGET int screen_row_sites(const ScreenSetup& setup, const std::
     while (bits0 != 0) {
       const int lane = __builtin_ctzll(bits0);
       bits0 &= bits0 - 1;
-      out[count++] = Survivor{2 * (i + lane), colours[0][0][lane], colours[0][1][lane], colours[0][2][lane]};
+      sink.survivor(2 * (i + lane), y, colours[0][0][lane], colours[0][1][lane], colours[0][2][lane]);
     }
     while (bits1 != 0) {
       const int lane = __builtin_ctzll(bits1);
       bits1 &= bits1 - 1;
-      out[count++] = Survivor{2 * (i + lane) + 1, colours[1][0][lane], colours[1][1][lane], colours[1][2][lane]};
+      sink.survivor(2 * (i + lane) + 1, y, colours[1][0][lane], colours[1][1][lane], colours[1][2][lane]);
     }
   }
-  return count;
+  sink.end_row(y);
 }
 
-template <int kGroups>
-SACCADE_KERNEL_TARGET int screen_row_groups(const ScreenSetup& setup, const std::uint8_t* const (&planes)[3][2], int n,
-                                            int row_parity, Survivor* out) {
-  // Site kind of each column parity: an R/B sample is its colour; a G sample is named by the
-  // colour of the row's other sites.
-  const int c0 = setup.colour[static_cast<std::size_t>(row_parity * 2)];
-  const int c1 = setup.colour[static_cast<std::size_t>(row_parity * 2 + 1)];
-  if (c0 == 1) {
-    return c1 == 0 ? screen_row_sites<kSiteGRow, kSiteR, kGroups>(setup, planes, n, out)
-                   : screen_row_sites<kSiteGBow, kSiteB, kGroups>(setup, planes, n, out);
+// Site kinds (even column, odd column) of a row whose samples are colours c0, c1 (0 R, 1 G, 2 B):
+// row kind 0 = (R, G), 1 = (G, R), 2 = (B, G), 3 = (G, B).
+inline int row_kind(int c0, int c1) { return c0 == 0 ? 0 : (c1 == 0 ? 1 : (c0 == 2 ? 2 : 3)); }
+
+template <int kGroups, bool kLean, typename Sink>
+SACCADE_KERNEL_TARGET void screen_frame_groups(const ScreenSetup& setup, const std::uint8_t* frame, std::ptrdiff_t step,
+                                               int width, int height, Sink& sink) {
+  GroupVec groups[3];
+  for (int k = 0; k < setup.group_count; ++k) {
+    const ScreenGroup& s = setup.groups[static_cast<std::size_t>(k)];
+    // Others in the order group_pass gets them: R's are (G, B), G's (R, B), B's (R, G).
+    const int k0 = s.k[0] - 2;
+    const int k1 = s.k[1] - 2;
+    groups[s.channel] = GroupVec{set1(s.v_min - 1), set1(k0 > 0 ? k0 : 0), set1(k0 < 0 ? -k0 : 0),
+                                 set1(k1 > 0 ? k1 : 0), set1(k1 < 0 ? -k1 : 0)};
   }
-  return c0 == 0 ? screen_row_sites<kSiteR, kSiteGRow, kGroups>(setup, planes, n, out)
-                 : screen_row_sites<kSiteB, kSiteGBow, kGroups>(setup, planes, n, out);
+  const int n = width / 2;
+  // Even- and odd-column planes of three pixel rows (a ring indexed by y mod 3), padded for the
+  // neighbour loads; zeroed so that no load reads indeterminate bytes.
+  constexpr int kStride = kMaxScreenWidth / 2 + 2 * kPlanePad;
+  alignas(64) std::uint8_t storage[3][2][kStride];
+  std::memset(storage, 0, sizeof(storage));
+  const auto plane = [&storage](int y, int parity) { return storage[y % 3][parity] + kPlanePad; };
+  const auto fill = [&](int y) { deinterleave(frame + y * step, n, plane(y, 0), plane(y, 1)); };
+  const int kinds[2] = {row_kind(setup.colour[0], setup.colour[1]), row_kind(setup.colour[2], setup.colour[3])};
+  fill(0);
+  fill(1);
+  for (int y = 0; y < height; ++y) {
+    if (y >= 1 && y + 1 < height) {
+      fill(y + 1);
+    }
+    // Reflect-101 beyond the top and bottom rows.
+    const int above = y > 0 ? y - 1 : 1;
+    const int below = y + 1 < height ? y + 1 : height - 2;
+    const std::uint8_t* const rows[3][2] = {
+        {plane(above, 0), plane(above, 1)}, {plane(y, 0), plane(y, 1)}, {plane(below, 0), plane(below, 1)}};
+    switch (kinds[y & 1]) {
+      case 0: screen_row_sites<kSiteR, kSiteGRow, kGroups, kLean>(groups, rows, n, y, sink); break;
+      case 1: screen_row_sites<kSiteGRow, kSiteR, kGroups, kLean>(groups, rows, n, y, sink); break;
+      case 2: screen_row_sites<kSiteB, kSiteGBow, kGroups, kLean>(groups, rows, n, y, sink); break;
+      default: screen_row_sites<kSiteGBow, kSiteB, kGroups, kLean>(groups, rows, n, y, sink); break;
+    }
+  }
 }
 
-SACCADE_KERNEL_TARGET int screen_row(const ScreenSetup& setup, const std::uint8_t* const (&planes)[3][2], int n,
-                                     int row_parity, Survivor* out) {
+template <typename Sink>
+SACCADE_KERNEL_TARGET void screen_frame(const ScreenSetup& setup, const std::uint8_t* frame, std::ptrdiff_t step,
+                                        int width, int height, Sink& sink) {
+  bool lean = true;
+  for (int k = 0; k < setup.group_count; ++k) {
+    lean = lean && setup.groups[static_cast<std::size_t>(k)].k[0] >= 2 && setup.groups[static_cast<std::size_t>(k)].k[1] >= 2;
+  }
+#define SACCADE_SCREEN_CASE(mask)                                                            \
+  case mask:                                                                                 \
+    if (lean) {                                                                              \
+      screen_frame_groups<mask, true>(setup, frame, step, width, height, sink);              \
+    } else {                                                                                 \
+      screen_frame_groups<mask, false>(setup, frame, step, width, height, sink);             \
+    }                                                                                        \
+    return;
   switch (setup.group_mask) {
-    case 1: return screen_row_groups<1>(setup, planes, n, row_parity, out);
-    case 2: return screen_row_groups<2>(setup, planes, n, row_parity, out);
-    case 3: return screen_row_groups<3>(setup, planes, n, row_parity, out);
-    case 4: return screen_row_groups<4>(setup, planes, n, row_parity, out);
-    case 5: return screen_row_groups<5>(setup, planes, n, row_parity, out);
-    case 6: return screen_row_groups<6>(setup, planes, n, row_parity, out);
-    case 7: return screen_row_groups<7>(setup, planes, n, row_parity, out);
-    default: return 0;  // no group: eq. (8) accepts no colour at all
+    SACCADE_SCREEN_CASE(1)
+    SACCADE_SCREEN_CASE(2)
+    SACCADE_SCREEN_CASE(3)
+    SACCADE_SCREEN_CASE(4)
+    SACCADE_SCREEN_CASE(5)
+    SACCADE_SCREEN_CASE(6)
+    SACCADE_SCREEN_CASE(7)
+    default:  // no group: eq. (8) accepts no colour at all; the sink sees empty rows
+      for (int y = 0; y < height; ++y) {
+        sink.end_row(y);
+      }
+      return;
   }
+#undef SACCADE_SCREEN_CASE
+}
+
+SACCADE_KERNEL_TARGET ImageMoments frame_moments(const ScreenSetup& setup, const HueDecisionTable& table,
+                                                 const std::uint8_t* frame, std::ptrdiff_t step, int width, int height) {
+  MomentsSink sink(table, width, height);
+  screen_frame(setup, frame, step, width, height, sink);
+  return sink.moments;
+}
+
+SACCADE_KERNEL_TARGET void frame_survivors(const ScreenSetup& setup, const std::uint8_t* frame, std::ptrdiff_t step,
+                                           int width, int height, SurvivorFn visit, void* context) {
+  VisitSink sink{visit, context};
+  screen_frame(setup, frame, step, width, height, sink);
 }

@@ -32,13 +32,18 @@ class HueDecisionTable {
     const int mx = std::max(r, std::max(g, b));
     const int mn = std::min(r, std::min(g, b));
     const int d = mx - mn;
-    // Ties resolved in the order r, g, b as in rgb_to_hsv.
-    const int p_r = g - b + (g < b ? 6 * d : 0);
+    const int six_d = 6 * d;
+    // Ties resolved in the order r, g, b as in rgb_to_hsv; selections by all-ones masks, not
+    // by branches (the compiler turns ternaries on unpredictable data into jumps).
+    const int max_is_r = -static_cast<int>(mx == r);
+    const int max_is_g = -static_cast<int>(mx == g) & ~max_is_r;
+    const int max_is_b = ~(max_is_r | max_is_g);
+    const int p_r = g - b + (-static_cast<int>(g < b) & six_d);
     const int p_g = 2 * d + b - r;
     const int p_b = 4 * d + r - g;
-    const int p = mx == r ? p_r : (mx == g ? p_g : p_b);
+    const int p = (p_r & max_is_r) | (p_g & max_is_g) | (p_b & max_is_b);
     int q = p - p_start_[static_cast<std::size_t>(d)];
-    q += q < 0 ? 6 * d : 0;
+    q += (q >> 31) & six_d;  // q < 0: one turn up
     return (mx >= v_min_) & (d >= d_min_[static_cast<std::size_t>(mx)]) &
            (q < p_length_[static_cast<std::size_t>(d)]);
   }

@@ -77,33 +77,22 @@ TEST(BayerPixelScreen, ZhaoScreenIsTheHandDerivedCondition) {
   EXPECT_EQ(s.groups[0].k[1], 18);
 }
 
-// Runs one kernel set over a frame as the front end does and returns the survivors' colours
-// (R, G, B per pixel; -1 where the pixel did not survive).
+// Runs one kernel set over a frame and returns the survivors' colours (R, G, B per pixel; -1
+// where the pixel did not survive).
 std::vector<std::array<int, 3>> kernel_colours(const internal::ScreenKernels& k, const internal::ScreenSetup& setup,
                                                const cv::Mat& bayer) {
-  const int w = bayer.cols;
-  const int h = bayer.rows;
-  const int n = w / 2;
-  const int stride = n + 2 * internal::kPlanePad;
-  std::vector<std::uint8_t> storage(static_cast<std::size_t>(h * 2 * stride), 0);
-  const auto plane = [&](int y, int p) { return storage.data() + (y * 2 + p) * stride + internal::kPlanePad; };
-  for (int y = 0; y < h; ++y) {
-    k.deinterleave(bayer.ptr<std::uint8_t>(y), n, plane(y, 0), plane(y, 1));
-  }
-  std::vector<std::array<int, 3>> out(static_cast<std::size_t>(w * h), std::array<int, 3>{-1, -1, -1});
-  std::vector<internal::Survivor> survivors(static_cast<std::size_t>(w));
-  for (int y = 0; y < h; ++y) {
-    const int above = y > 0 ? y - 1 : 1;
-    const int below = y + 1 < h ? y + 1 : h - 2;
-    const std::uint8_t* const rows[3][2] = {
-        {plane(above, 0), plane(above, 1)}, {plane(y, 0), plane(y, 1)}, {plane(below, 0), plane(below, 1)}};
-    const int count = k.screen_row(setup, rows, n, y & 1, survivors.data());
-    for (int i = 0; i < count; ++i) {
-      const internal::Survivor& s = survivors[static_cast<std::size_t>(i)];
-      out[static_cast<std::size_t>(y * w + s.x)] = {s.r, s.g, s.b};
-    }
-  }
-  return out;
+  struct Out {
+    std::vector<std::array<int, 3>> colours;
+    int width;
+  } out{std::vector<std::array<int, 3>>(bayer.total(), std::array<int, 3>{-1, -1, -1}), bayer.cols};
+  k.survivors(
+      setup, bayer.ptr<std::uint8_t>(0), static_cast<std::ptrdiff_t>(bayer.step[0]), bayer.cols, bayer.rows,
+      [](void* c, int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+        Out& o = *static_cast<Out*>(c);
+        o.colours[static_cast<std::size_t>(y * o.width + x)] = {r, g, b};
+      },
+      &out);
+  return out.colours;
 }
 
 TEST(BayerPixelScreen, KernelDemosaicIsExact) {
