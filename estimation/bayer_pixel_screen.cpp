@@ -110,6 +110,40 @@ ScreenSetup make_screen_setup(const HueThresholds& thresholds, const HueDecision
     setup.groups[static_cast<std::size_t>(setup.group_count++)] = g;
     setup.group_mask |= 1 << ch;
   }
+  // The sufficient condition (SureGroup) around each group channel's primary hue 120 c deg: the
+  // window's part of the sector pair, in t = (hue - 120 c) / 60, is (t_lo, t_hi).
+  constexpr double kSureMargin = 1e-6;
+  constexpr int kMaxShift = 7;
+  const auto largest_power_below = [](double bound) {  // least k with 2^-k < bound, -1 if none
+    for (int k = 0; k <= kMaxShift; ++k) {
+      if (std::ldexp(1.0, -k) < bound) {
+        return k;
+      }
+    }
+    return -1;
+  };
+  int shift_s = -1;
+  for (int k = 1; k <= kMaxShift && shift_s < 0; ++k) {
+    if (1.0 - std::ldexp(1.0, -k) > thresholds.saturation_min + 1e-9) {
+      shift_s = k;
+    }
+  }
+  for (int ch = 0; ch < 3; ++ch) {
+    SureGroup& sure = setup.sure[static_cast<std::size_t>(ch)];
+    sure.channel = ch;
+    sure.v_min = v_min;
+    const double offset = std::remainder(c - 120.0 * ch, 360.0);  // window centre from 120 c, [-180, 180]
+    const double t_hi = (offset + thresholds.hue_half_width_deg) / 60.0 - kSureMargin;
+    const double t_lo = (offset - thresholds.hue_half_width_deg) / 60.0 + kSureMargin;
+    const int up = t_hi > 0.0 ? largest_power_below(t_hi) : -1;
+    const int down = t_lo < 0.0 ? largest_power_below(-t_lo) : -1;
+    if ((setup.group_mask & (1 << ch)) != 0 && v_min <= 255 && shift_s >= 0 && up >= 0 && down >= 0) {
+      sure.enabled = true;
+      sure.shift_s = shift_s;
+      sure.shift_up = up;
+      sure.shift_down = down;
+    }
+  }
   return setup;
 }
 
@@ -133,41 +167,74 @@ bool screen_passes(const ScreenSetup& setup, int r, int g, int b) noexcept {
 
 namespace {
 
-// Sums the pixels eq. (8) selects into eq. (9), (10) and (12), row by row: a row's count and
-// column sum in ints, Y and the border once a row.
+// eq. (8) from the table on the survivors the sufficient condition leaves (the kernel sums the
+// selected pixels into eq. (9), (10), (12) row by row and passes each row's sums here).
 struct MomentsSink {
-  MomentsSink(const HueDecisionTable& t, int width, int height) : table(t), last_x(width - 1), last_y(height - 1) {}
+  static constexpr bool kSureAccept = true;  // the kernel may select by SureGroup without the table
 
-  void survivor(int x, int /*y*/, std::uint8_t r, std::uint8_t g, std::uint8_t b) noexcept {
-    const int one = table.accepts(r, g, b) ? 1 : 0;  // Zhao et al., eq. (8)
-    row_m0 += one;
-    row_mx += one * x;
-    row_ends += one & static_cast<int>(x == 0 || x == last_x);  // selected pixels at X = 0 or W - 1
+  MomentsSink(const HueDecisionTable& t, int height) : table(t), last_y(height - 1) {}
+
+  int decide(int /*x*/, int /*y*/, std::uint8_t r, std::uint8_t g, std::uint8_t b) const noexcept {
+    return table.accepts(r, g, b) ? 1 : 0;  // Zhao et al., eq. (8)
   }
-  void end_row(int y) noexcept {
-    moments.m0 += row_m0;                                                  // eq. (9)
-    moments.mx += row_mx;                                                  // eq. (10)
-    moments.my += static_cast<std::int64_t>(row_m0) * y;                   // eq. (10)
-    moments.n_b += (y == 0 || y == last_y) ? row_m0 : row_ends;            // eq. (12)
-    row_m0 = row_mx = row_ends = 0;
+  // Row y's selected count, column sum and selected pixels at X = 0 or X = W - 1.
+  void end_row(int y, int row_m0, int row_mx, int row_ends) noexcept {
+    moments.m0 += row_m0;                                          // eq. (9)
+    moments.mx += row_mx;                                          // eq. (10)
+    moments.my += static_cast<std::int64_t>(row_m0) * y;           // eq. (10)
+    moments.n_b += (y == 0 || y == last_y) ? row_m0 : row_ends;    // eq. (12)
   }
 
   const HueDecisionTable& table;
-  int last_x, last_y;
-  int row_m0 = 0, row_mx = 0, row_ends = 0;
+  int last_y;
   ImageMoments moments;
 };
 
-// Hands every survivor to a callback.
+// Hands every survivor to a callback (no selection here: the sums stay 0).
 struct VisitSink {
-  void survivor(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) { visit(context, x, y, r, g, b); }
-  void end_row(int /*y*/) noexcept {}
+  static constexpr bool kSureAccept = false;
+
+  int decide(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
+    visit(context, x, y, r, g, b);
+    return 0;
+  }
+  void end_row(int /*y*/, int /*row_m0*/, int /*row_mx*/, int /*row_ends*/) noexcept {}
 
   SurvivorFn visit;
   void* context;
 };
 
+// Sum of the set bits' indices of a 64-bit mask: bit j of the index counted 2^j times.
+inline int bit_index_sum(std::uint64_t bits) noexcept {
+  constexpr std::uint64_t kIndexBit[6] = {0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull, 0xF0F0F0F0F0F0F0F0ull,
+                                          0xFF00FF00FF00FF00ull, 0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull};
+  int sum = 0;
+  for (int j = 0; j < 6; ++j) {
+    sum += __builtin_popcountll(bits & kIndexBit[j]) << j;
+  }
+  return sum;
+}
+
 }  // namespace
+
+bool sure_accepts(const ScreenSetup& setup, int r, int g, int b) noexcept {
+  const std::array<int, 3> x{r, g, b};
+  for (const SureGroup& s : setup.sure) {
+    if (!s.enabled) {
+      continue;
+    }
+    const int top = x[static_cast<std::size_t>(s.channel)];
+    const int next = x[static_cast<std::size_t>((s.channel + 1) % 3)];
+    const int prev = x[static_cast<std::size_t>((s.channel + 2) % 3)];
+    const int m = std::min(next, prev);
+    const int d = top - m;
+    if (top >= next && top >= prev && top >= s.v_min && m <= (top >> s.shift_s) &&
+        next - prev <= (d >> s.shift_up) && prev - next <= (d >> s.shift_down)) {
+      return true;
+    }
+  }
+  return false;
+}
 
 #if defined(SACCADE_SCREEN_X86)
 
@@ -181,6 +248,13 @@ inline Vec set1(int v) { return _mm_set1_epi8(static_cast<char>(v)); }
 inline Vec avg(Vec a, Vec b) { return _mm_avg_epu8(a, b); }
 inline Vec subs(Vec a, Vec b) { return _mm_subs_epu8(a, b); }
 inline Vec adds(Vec a, Vec b) { return _mm_adds_epu8(a, b); }
+inline Vec min8(Vec a, Vec b) { return _mm_min_epu8(a, b); }
+struct Shift {
+  __m128i count;
+  Vec mask;
+};
+inline Shift make_shift(int k) { return Shift{_mm_cvtsi32_si128(k), set1(0xFF >> k)}; }
+inline Vec srl8(Vec v, const Shift& s) { return _mm_and_si128(_mm_srl_epi16(v, s.count), s.mask); }
 inline Vec max8(Vec a, Vec b) { return _mm_max_epu8(a, b); }
 inline Vec and_(Vec a, Vec b) { return _mm_and_si128(a, b); }
 inline Vec or_(Vec a, Vec b) { return _mm_or_si128(a, b); }
@@ -216,6 +290,15 @@ SACCADE_KERNEL_TARGET inline Vec set1(int v) { return _mm256_set1_epi8(static_ca
 SACCADE_KERNEL_TARGET inline Vec avg(Vec a, Vec b) { return _mm256_avg_epu8(a, b); }
 SACCADE_KERNEL_TARGET inline Vec subs(Vec a, Vec b) { return _mm256_subs_epu8(a, b); }
 SACCADE_KERNEL_TARGET inline Vec adds(Vec a, Vec b) { return _mm256_adds_epu8(a, b); }
+SACCADE_KERNEL_TARGET inline Vec min8(Vec a, Vec b) { return _mm256_min_epu8(a, b); }
+struct Shift {
+  __m128i count;
+  Vec mask;
+};
+SACCADE_KERNEL_TARGET inline Shift make_shift(int k) { return Shift{_mm_cvtsi32_si128(k), set1(0xFF >> k)}; }
+SACCADE_KERNEL_TARGET inline Vec srl8(Vec v, const Shift& s) {
+  return _mm256_and_si256(_mm256_srl_epi16(v, s.count), s.mask);
+}
 SACCADE_KERNEL_TARGET inline Vec max8(Vec a, Vec b) { return _mm256_max_epu8(a, b); }
 SACCADE_KERNEL_TARGET inline Vec and_(Vec a, Vec b) { return _mm256_and_si256(a, b); }
 SACCADE_KERNEL_TARGET inline Vec or_(Vec a, Vec b) { return _mm256_or_si256(a, b); }
@@ -250,6 +333,12 @@ inline Vec set1(int v) { return static_cast<Vec>(v); }
 inline Vec avg(Vec a, Vec b) { return static_cast<Vec>((a + b + 1) >> 1); }
 inline Vec subs(Vec a, Vec b) { return static_cast<Vec>(a > b ? a - b : 0); }
 inline Vec adds(Vec a, Vec b) { return static_cast<Vec>(a + b > 255 ? 255 : a + b); }
+inline Vec min8(Vec a, Vec b) { return a < b ? a : b; }
+struct Shift {
+  int k;
+};
+inline Shift make_shift(int k) { return Shift{k}; }
+inline Vec srl8(Vec v, const Shift& s) { return static_cast<Vec>(v >> s.k); }
 inline Vec max8(Vec a, Vec b) { return a > b ? a : b; }
 inline Vec and_(Vec a, Vec b) { return static_cast<Vec>(a & b); }
 inline Vec or_(Vec a, Vec b) { return static_cast<Vec>(a | b); }

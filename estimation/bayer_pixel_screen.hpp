@@ -41,10 +41,36 @@ struct ScreenGroup {
   std::array<int, 2> k{};       ///< x_c - x_other >= k (unused when <= 0)
 };
 
+/// A sufficient condition of eq. (8) on the colours whose largest channel is c: the screen's
+/// survivors that meet it are selected without the table (most of a target's pixels), the
+/// others go to HueDecisionTable. With m = min of the other two channels, d = x_c - m and
+/// t = (x_next - x_prev) / d, where (next, prev) = (G, B) for R, (B, R) for G, (R, G) for B,
+/// the standard hue of such a colour is 120 c + 60 t deg (exactly, ties included: the hexcone
+/// formulas agree where two channels tie). It holds if
+///   x_c >= x_o (both others),  x_c >= v_min,  m <= x_c >> shift_s,
+///   x_next - x_prev <= d >> shift_up  and  x_prev - x_next <= d >> shift_down.
+/// Why it is sufficient: V is x_c >= v_min exactly; m <= x_c / 2^shift_s gives
+/// S = d / x_c >= 1 - 2^-shift_s, chosen > thetaS + 1e-9; the last two give
+/// t in [-2^-shift_down, 2^-shift_up], chosen inside the window's part (t_lo, t_hi) of the
+/// sector pair around c's primary hue with a margin of 1e-6 (6e-5 deg, far above the double
+/// rounding of the reference). Enabled only where the window contains c's primary hue
+/// (120 c deg) and 1 - 2^-7 > thetaS; BayerPixelScreen.PassesEveryColourEq8Accepts checks it
+/// on all 2^24 colours.
+struct SureGroup {
+  bool enabled = false;
+  int channel = 0;      ///< c: 0 = R, 1 = G, 2 = B
+  int v_min = 256;      ///< x_c >= v_min
+  int shift_s = 0;      ///< S: min(others) <= x_c >> shift_s
+  int shift_up = 0;     ///< hue: x_next - x_prev <= d >> shift_up
+  int shift_down = 0;   ///< hue: x_prev - x_next <= d >> shift_down
+};
+
 struct ScreenSetup {
   std::array<ScreenGroup, 3> groups{};
   int group_count = 0;
   int group_mask = 0;  ///< bit c set if a group has channel c
+  /// sure[c]: the sufficient condition for largest channel c (enabled only if group c exists).
+  std::array<SureGroup, 3> sure{};
   /// Colour (0 R, 1 G, 2 B) of the sites (x & 1, y & 1), index (y & 1) * 2 + (x & 1).
   std::array<int, 4> colour{};
 };
@@ -55,6 +81,9 @@ ScreenSetup make_screen_setup(const HueThresholds& thresholds, const HueDecision
 
 /// Whether one colour passes the necessary condition (scalar form of the SIMD test).
 bool screen_passes(const ScreenSetup& setup, int r, int g, int b) noexcept;
+
+/// Whether one colour meets the sufficient condition (scalar form of the SIMD test).
+bool sure_accepts(const ScreenSetup& setup, int r, int g, int b) noexcept;
 
 /// Largest frame width [px] the kernels take (their row planes live on the stack).
 inline constexpr int kMaxScreenWidth = 2048;

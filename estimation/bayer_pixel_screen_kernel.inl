@@ -1,11 +1,12 @@
 // Body of the pixel screen's SIMD kernels (bayer_pixel_screen.hpp), included by
 // bayer_pixel_screen.cpp once per instruction set inside a namespace that defines
 //   Vec, kLanes, load(p), store(p, v), set1(int), avg(a, b), subs(a, b), adds(a, b),
-//   max8(a, b), and_(a, b), or_(a, b), xor_(a, b), sub8(a, b), nonzero_bits(v),
+//   min8(a, b), max8(a, b), and_(a, b), or_(a, b), xor_(a, b), sub8(a, b), nonzero_bits(v),
+//   Shift, make_shift(k), srl8(v, shift) (each byte shifted right by k bits),
 //   any_nonzero(v) (whether some lane is non-zero; one vptest with AVX2),
 //   deinterleave_block(raw, e, o) (2 kLanes raw bytes -> kLanes even, kLanes odd)
 // and SACCADE_KERNEL_TARGET (the target attribute of every function here), after the sinks
-// (MomentsSink, VisitSink) of bayer_pixel_screen.cpp.
+// (MomentsSink, VisitSink) and bit_index_sum of bayer_pixel_screen.cpp.
 // No include guard: meant to be included more than once.
 //
 // One call runs a whole frame: the rows are split into even/odd column planes one row ahead
@@ -90,6 +91,41 @@ SACCADE_KERNEL_TARGET inline Vec screen_pass(const GroupVec* groups, Vec r, Vec 
   return any;
 }
 
+// The sufficient condition (SureGroup) as vectors; `disabled` is all ones for a group without one.
+struct SureVec {
+  Vec v_min, disabled;
+  Shift s, up, down;
+};
+
+// Zero lanes: the colour meets channel c's sufficient condition (top = x_c, next, prev as in
+// SureGroup). Where top is not the largest channel, d wraps, but the first term fails then.
+SACCADE_KERNEL_TARGET inline Vec sure_fail(const SureVec& sv, Vec top, Vec next, Vec prev) {
+  const Vec m = min8(next, prev);
+  const Vec d = sub8(top, m);
+  Vec fail = or_(subs(next, top), subs(prev, top));
+  fail = or_(fail, subs(sv.v_min, top));
+  fail = or_(fail, subs(m, srl8(top, sv.s)));
+  fail = or_(fail, subs(subs(next, prev), srl8(d, sv.up)));
+  fail = or_(fail, subs(subs(prev, next), srl8(d, sv.down)));
+  return or_(fail, sv.disabled);
+}
+
+// Zero lanes: some group's sufficient condition holds.
+template <int kGroups>
+SACCADE_KERNEL_TARGET inline Vec sure_fail_any(const SureVec* sure, Vec r, Vec g, Vec b) {
+  Vec fail = set1(0xFF);
+  if constexpr ((kGroups & 1) != 0) {
+    fail = sure_fail(sure[0], r, g, b);
+  }
+  if constexpr ((kGroups & 2) != 0) {
+    fail = min8(fail, sure_fail(sure[1], g, b, r));
+  }
+  if constexpr ((kGroups & 4) != 0) {
+    fail = min8(fail, sure_fail(sure[2], b, r, g));
+  }
+  return fail;
+}
+
 // (R, G, B) of one site kind from its own sample, the horizontal and vertical pair means and the
 // two 4-sample means (G and the other of R/B at an R or B site).
 template <int kSite>
@@ -106,11 +142,18 @@ SACCADE_KERNEL_TARGET inline void site_rgb(Vec own, Vec hor, Vec vert, Vec g4, V
 }
 
 // Screens pixel row y: planes[r][p] are the even (p = 0) and odd (p = 1) column planes of the
-// rows above (r = 0), this one (r = 1) and below (r = 2). Calls sink.survivor(x, y, r, g, b) for
-// each pixel kept (block by block, even columns first) with its exact colour, then sink.end_row(y).
+// rows above (r = 0), this one (r = 1) and below (r = 2). With Sink::kSureAccept, the kept pixels
+// that meet the sufficient condition are selected here; every other kept pixel goes to
+// sink.decide(x, y, r, g, b) with its exact colour (block by block, even columns first), which
+// returns 1 if selected. Ends with sink.end_row(y, count, column sum, selected at X = 0 or W - 1).
 template <int kSite0, int kSite1, int kGroups, bool kLean, typename Sink>
-SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const std::uint8_t* const (&planes)[3][2],
-                                                   int n, int y, Sink& sink) {
+SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const SureVec* sure,
+                                                   const std::uint8_t* const (&planes)[3][2], int n, int y,
+                                                   Sink& sink) {
+  const int last_x = 2 * n - 1;
+  int row_m0 = 0;
+  int row_mx = 0;
+  int row_ends = 0;
   const std::uint8_t* e_above = planes[0][0];
   const std::uint8_t* o_above = planes[0][1];
   const std::uint8_t* e_here = planes[1][0];
@@ -170,6 +213,26 @@ SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const
       other4_1 = mean4_exact(ea0, eb0, load(e_above + i + 1), load(e_below + i + 1));
       site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
     }
+    if constexpr (Sink::kSureAccept) {
+      // Selected without the table: count, column sum (x = 2 (i + lane) + parity) and border.
+      const std::uint64_t sure0 = bits0 & ~nonzero_bits(sure_fail_any<kGroups>(sure, r0, g0, b0));
+      const std::uint64_t sure1 = bits1 & ~nonzero_bits(sure_fail_any<kGroups>(sure, r1, g1, b1));
+      const int count0 = __builtin_popcountll(sure0);
+      const int count1 = __builtin_popcountll(sure1);
+      row_m0 += count0 + count1;
+      row_mx += count0 * 2 * i + count1 * (2 * i + 1) + 2 * (bit_index_sum(sure0) + bit_index_sum(sure1));
+      if (i == 0) {
+        row_ends += static_cast<int>(sure0 & 1);  // X = 0
+      }
+      if (last_x / 2 - i < kLanes) {
+        row_ends += static_cast<int>((sure1 >> (last_x / 2 - i)) & 1);  // X = W - 1
+      }
+      bits0 &= ~sure0;
+      bits1 &= ~sure1;
+      if ((bits0 | bits1) == 0) {
+        continue;
+      }
+    }
     alignas(32) std::uint8_t colours[2][3][kLanes];
     store(colours[0][0], r0);
     store(colours[0][1], g0);
@@ -181,15 +244,23 @@ SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const
     while (bits0 != 0) {
       const int lane = __builtin_ctzll(bits0);
       bits0 &= bits0 - 1;
-      sink.survivor(2 * (i + lane), y, colours[0][0][lane], colours[0][1][lane], colours[0][2][lane]);
+      const int x = 2 * (i + lane);
+      const int one = sink.decide(x, y, colours[0][0][lane], colours[0][1][lane], colours[0][2][lane]);
+      row_m0 += one;
+      row_mx += one * x;
+      row_ends += one & static_cast<int>(x == 0);
     }
     while (bits1 != 0) {
       const int lane = __builtin_ctzll(bits1);
       bits1 &= bits1 - 1;
-      sink.survivor(2 * (i + lane) + 1, y, colours[1][0][lane], colours[1][1][lane], colours[1][2][lane]);
+      const int x = 2 * (i + lane) + 1;
+      const int one = sink.decide(x, y, colours[1][0][lane], colours[1][1][lane], colours[1][2][lane]);
+      row_m0 += one;
+      row_mx += one * x;
+      row_ends += one & static_cast<int>(x == last_x);
     }
   }
-  sink.end_row(y);
+  sink.end_row(y, row_m0, row_mx, row_ends);
 }
 
 // Site kinds (even column, odd column) of a row whose samples are colours c0, c1 (0 R, 1 G, 2 B):
@@ -207,6 +278,12 @@ SACCADE_KERNEL_TARGET void screen_frame_groups(const ScreenSetup& setup, const s
     const int k1 = s.k[1] - 2;
     groups[s.channel] = GroupVec{set1(s.v_min - 1), set1(k0 > 0 ? k0 : 0), set1(k0 < 0 ? -k0 : 0),
                                  set1(k1 > 0 ? k1 : 0), set1(k1 < 0 ? -k1 : 0)};
+  }
+  SureVec sure[3];
+  for (int c = 0; c < 3; ++c) {
+    const SureGroup& sg = setup.sure[static_cast<std::size_t>(c)];
+    sure[c] = SureVec{set1(sg.enabled ? sg.v_min : 0), set1(sg.enabled ? 0 : 0xFF), make_shift(sg.shift_s),
+                      make_shift(sg.shift_up), make_shift(sg.shift_down)};
   }
   const int n = width / 2;
   // Even- and odd-column planes of three pixel rows (a ring indexed by y mod 3), padded for the
@@ -229,10 +306,10 @@ SACCADE_KERNEL_TARGET void screen_frame_groups(const ScreenSetup& setup, const s
     const std::uint8_t* const rows[3][2] = {
         {plane(above, 0), plane(above, 1)}, {plane(y, 0), plane(y, 1)}, {plane(below, 0), plane(below, 1)}};
     switch (kinds[y & 1]) {
-      case 0: screen_row_sites<kSiteR, kSiteGRow, kGroups, kLean>(groups, rows, n, y, sink); break;
-      case 1: screen_row_sites<kSiteGRow, kSiteR, kGroups, kLean>(groups, rows, n, y, sink); break;
-      case 2: screen_row_sites<kSiteB, kSiteGBow, kGroups, kLean>(groups, rows, n, y, sink); break;
-      default: screen_row_sites<kSiteGBow, kSiteB, kGroups, kLean>(groups, rows, n, y, sink); break;
+      case 0: screen_row_sites<kSiteR, kSiteGRow, kGroups, kLean>(groups, sure, rows, n, y, sink); break;
+      case 1: screen_row_sites<kSiteGRow, kSiteR, kGroups, kLean>(groups, sure, rows, n, y, sink); break;
+      case 2: screen_row_sites<kSiteB, kSiteGBow, kGroups, kLean>(groups, sure, rows, n, y, sink); break;
+      default: screen_row_sites<kSiteGBow, kSiteB, kGroups, kLean>(groups, sure, rows, n, y, sink); break;
     }
   }
 }
@@ -262,7 +339,7 @@ SACCADE_KERNEL_TARGET void screen_frame(const ScreenSetup& setup, const std::uin
     SACCADE_SCREEN_CASE(7)
     default:  // no group: eq. (8) accepts no colour at all; the sink sees empty rows
       for (int y = 0; y < height; ++y) {
-        sink.end_row(y);
+        sink.end_row(y, 0, 0, 0);
       }
       return;
   }
@@ -271,7 +348,7 @@ SACCADE_KERNEL_TARGET void screen_frame(const ScreenSetup& setup, const std::uin
 
 SACCADE_KERNEL_TARGET ImageMoments frame_moments(const ScreenSetup& setup, const HueDecisionTable& table,
                                                  const std::uint8_t* frame, std::ptrdiff_t step, int width, int height) {
-  MomentsSink sink(table, width, height);
+  MomentsSink sink(table, height);
   screen_frame(setup, frame, step, width, height, sink);
   return sink.moments;
 }

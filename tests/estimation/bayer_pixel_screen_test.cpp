@@ -27,6 +27,8 @@ std::vector<HueThresholds> threshold_sets() {
   };
 }
 
+// The same pass over the cube checks the sufficient condition (SureGroup): it holds only for
+// colours eq. (8) accepts.
 TEST(BayerPixelScreen, PassesEveryColourEq8Accepts) {
   const std::array<int, 4> rggb{0, 1, 1, 2};
   for (const HueThresholds& t : threshold_sets()) {
@@ -35,18 +37,36 @@ TEST(BayerPixelScreen, PassesEveryColourEq8Accepts) {
     long accepted = 0;
     long missed = 0;
     long passed = 0;
+    long sure = 0;
+    long sure_wrong = 0;
     for (int r = 0; r < 256; ++r) {
       for (int g = 0; g < 256; ++g) {
         for (int b = 0; b < 256; ++b) {
           const bool pass = internal::screen_passes(setup, r, g, b);
           const bool accept = table.accepts(r, g, b);
+          const bool is_sure = internal::sure_accepts(setup, r, g, b);
           passed += pass ? 1 : 0;
           accepted += accept ? 1 : 0;
           missed += accept && !pass ? 1 : 0;
+          sure += is_sure ? 1 : 0;
+          sure_wrong += is_sure && !accept ? 1 : 0;
         }
       }
     }
     EXPECT_EQ(missed, 0) << "hue centre " << t.hue_center_deg;
+    EXPECT_EQ(sure_wrong, 0) << "hue centre " << t.hue_center_deg;
+    if (t.hue_center_deg == zhao2011_red_flower_thresholds().hue_center_deg) {
+      // Zhao's sufficient condition (next test), counted by hand: R >= 77, m = min(G, B) <=
+      // floor(R / 2), the other of G, B within floor((R - m) / 4) of m (so R is the largest).
+      long expected = 0;
+      for (int rr = 77; rr < 256; ++rr) {
+        for (int m = 0; m <= rr / 2; ++m) {
+          const int spread = (rr - m) / 4;  // the other channel is m + 0 .. m + spread
+          expected += 2 * spread + 1;  // G = m or B = m (both: once)
+        }
+      }
+      EXPECT_EQ(sure, expected);
+    }
     EXPECT_GT(accepted, 0) << "hue centre " << t.hue_center_deg;
     if (t.hue_center_deg == zhao2011_red_flower_thresholds().hue_center_deg) {
       // Zhao's screen (R >= 77, R - G >= 17, R - B >= 18, see the next test) passes
@@ -75,6 +95,26 @@ TEST(BayerPixelScreen, ZhaoScreenIsTheHandDerivedCondition) {
   EXPECT_EQ(s.groups[0].k[0], 17);
   EXPECT_EQ(s.groups[0].other[1], 2);
   EXPECT_EQ(s.groups[0].k[1], 18);
+}
+
+TEST(BayerPixelScreen, ZhaoSureAcceptIsTheHandDerivedCondition) {
+  // Window (-15.1, 18.7) deg around R's primary hue 0: t = (G - B) / d in (-0.2517, 0.3117),
+  // 2^-2 = 0.25 lies inside on both sides (2^-1 does not): shift_up = shift_down = 2. thetaS =
+  // 0.3 < 1 - 2^-1: shift_s = 1 (m <= R / 2 gives S >= 0.5). No other channel's primary (120,
+  // 240 deg) is in the window.
+  const HueThresholds t = zhao2011_red_flower_thresholds();
+  const internal::ScreenSetup s = internal::make_screen_setup(t, HueDecisionTable(t), {0, 1, 1, 2});
+  ASSERT_TRUE(s.sure[0].enabled);
+  EXPECT_EQ(s.sure[0].v_min, 77);
+  EXPECT_EQ(s.sure[0].shift_s, 1);
+  EXPECT_EQ(s.sure[0].shift_up, 2);
+  EXPECT_EQ(s.sure[0].shift_down, 2);
+  EXPECT_FALSE(s.sure[1].enabled);
+  EXPECT_FALSE(s.sure[2].enabled);
+  EXPECT_TRUE(internal::sure_accepts(s, 200, 30, 40));   // d = 170, |G - B| = 10 <= 42
+  EXPECT_FALSE(internal::sure_accepts(s, 200, 80, 30));  // |G - B| = 50 > floor(170 / 4) = 42
+  EXPECT_FALSE(internal::sure_accepts(s, 76, 10, 10));   // V
+  EXPECT_FALSE(internal::sure_accepts(s, 100, 51, 51));  // m = 51 > 50
 }
 
 // Runs one kernel set over a frame and returns the survivors' colours (R, G, B per pixel; -1
