@@ -141,19 +141,121 @@ SACCADE_KERNEL_TARGET inline void site_rgb(Vec own, Vec hor, Vec vert, Vec g4, V
   }
 }
 
+// One pixel row's state for the blocks with survivors: where its planes are, the sink and the
+// row's sums (selected count, column sum, selected at X = 0 or W - 1).
+template <typename Sink>
+struct RowState {
+  const SureVec* sure;
+  const std::uint8_t* const (*planes)[3][2];
+  int n;
+  int y;
+  Sink* sink;
+  int m0 = 0;
+  int mx = 0;
+  int ends = 0;
+};
+
+// The survivors of block i of a row (bits0, bits1: the even and odd columns the screen kept).
+// With Sink::kSureAccept, those that meet the sufficient condition are selected here; every
+// other one goes to sink.decide(x, y, r, g, b) with its exact colour (even columns first),
+// which returns 1 if selected. Out of line: the screening loop keeps its registers.
+template <int kSite0, int kSite1, int kGroups, typename Sink>
+SACCADE_KERNEL_TARGET __attribute__((noinline)) void block_survivors(RowState<Sink>& row, int i, std::uint64_t bits0,
+                                                                    std::uint64_t bits1) {
+  const std::uint8_t* const (&planes)[3][2] = *row.planes;
+  const int n = row.n;
+  const int last_x = 2 * n - 1;
+  const int lanes = n - i < kLanes ? n - i : kLanes;
+  const std::uint64_t valid = lanes >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << lanes) - 1;
+  bits0 &= valid;
+  bits1 &= valid;
+  // Exact colours (the loads and pairs as in screen_row_sites; 4-sample means with the rounding
+  // corrected).
+  const Vec eh0 = load(planes[1][0] + i);
+  const Vec oh0 = load(planes[1][1] + i);
+  const Vec oh_left = load(planes[1][1] + i - 1);
+  const Vec eh_right = load(planes[1][0] + i + 1);
+  const Vec ea0 = load(planes[0][0] + i);
+  const Vec eb0 = load(planes[2][0] + i);
+  const Vec oa0 = load(planes[0][1] + i);
+  const Vec ob0 = load(planes[2][1] + i);
+  const Vec hor0 = avg(oh_left, oh0);
+  const Vec vert0 = avg(ea0, eb0);
+  const Vec hor1 = avg(eh0, eh_right);
+  const Vec vert1 = avg(oa0, ob0);
+  Vec g4_0 = vert0, other4_0 = vert0, g4_1 = vert1, other4_1 = vert1;
+  if constexpr (kSite0 == kSiteR || kSite0 == kSiteB) {
+    g4_0 = mean4_exact(oh_left, oh0, ea0, eb0);
+    other4_0 = mean4_exact(load(planes[0][1] + i - 1), load(planes[2][1] + i - 1), oa0, ob0);
+  }
+  if constexpr (kSite1 == kSiteR || kSite1 == kSiteB) {
+    g4_1 = mean4_exact(eh0, eh_right, oa0, ob0);
+    other4_1 = mean4_exact(ea0, eb0, load(planes[0][0] + i + 1), load(planes[2][0] + i + 1));
+  }
+  Vec r0, g0, b0, r1, g1, b1;
+  site_rgb<kSite0>(eh0, hor0, vert0, g4_0, other4_0, r0, g0, b0);
+  site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
+  if constexpr (Sink::kSureAccept) {
+    // Selected without the table: count, column sum (x = 2 (i + lane) + parity) and border.
+    const std::uint64_t sure0 = bits0 & ~nonzero_bits(sure_fail_any<kGroups>(row.sure, r0, g0, b0));
+    const std::uint64_t sure1 = bits1 & ~nonzero_bits(sure_fail_any<kGroups>(row.sure, r1, g1, b1));
+    const int count0 = __builtin_popcountll(sure0);
+    const int count1 = __builtin_popcountll(sure1);
+    row.m0 += count0 + count1;
+    row.mx += count0 * 2 * i + count1 * (2 * i + 1) + 2 * (bit_index_sum(sure0) + bit_index_sum(sure1));
+    if (i == 0) {
+      row.ends += static_cast<int>(sure0 & 1);  // X = 0
+    }
+    if (last_x / 2 - i < kLanes) {
+      row.ends += static_cast<int>((sure1 >> (last_x / 2 - i)) & 1);  // X = W - 1
+    }
+    bits0 &= ~sure0;
+    bits1 &= ~sure1;
+    if ((bits0 | bits1) == 0) {
+      return;
+    }
+  }
+  alignas(32) std::uint8_t colours[2][3][kLanes];
+  store(colours[0][0], r0);
+  store(colours[0][1], g0);
+  store(colours[0][2], b0);
+  store(colours[1][0], r1);
+  store(colours[1][1], g1);
+  store(colours[1][2], b1);
+  int m0 = 0;
+  int mx = 0;
+  int ends = 0;
+  while (bits0 != 0) {
+    const int lane = __builtin_ctzll(bits0);
+    bits0 &= bits0 - 1;
+    const int x = 2 * (i + lane);
+    const int one = row.sink->decide(x, row.y, colours[0][0][lane], colours[0][1][lane], colours[0][2][lane]);
+    m0 += one;
+    mx += one * x;
+    ends += one & static_cast<int>(x == 0);
+  }
+  while (bits1 != 0) {
+    const int lane = __builtin_ctzll(bits1);
+    bits1 &= bits1 - 1;
+    const int x = 2 * (i + lane) + 1;
+    const int one = row.sink->decide(x, row.y, colours[1][0][lane], colours[1][1][lane], colours[1][2][lane]);
+    m0 += one;
+    mx += one * x;
+    ends += one & static_cast<int>(x == last_x);
+  }
+  row.m0 += m0;
+  row.mx += mx;
+  row.ends += ends;
+}
+
 // Screens pixel row y: planes[r][p] are the even (p = 0) and odd (p = 1) column planes of the
-// rows above (r = 0), this one (r = 1) and below (r = 2). With Sink::kSureAccept, the kept pixels
-// that meet the sufficient condition are selected here; every other kept pixel goes to
-// sink.decide(x, y, r, g, b) with its exact colour (block by block, even columns first), which
-// returns 1 if selected. Ends with sink.end_row(y, count, column sum, selected at X = 0 or W - 1).
+// rows above (r = 0), this one (r = 1) and below (r = 2). The blocks with a survivor go to
+// block_survivors; ends with sink.end_row(y, count, column sum, selected at X = 0 or W - 1).
 template <int kSite0, int kSite1, int kGroups, bool kLean, typename Sink>
 SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const SureVec* sure,
                                                    const std::uint8_t* const (&planes)[3][2], int n, int y,
                                                    Sink& sink) {
-  const int last_x = 2 * n - 1;
-  int row_m0 = 0;
-  int row_mx = 0;
-  int row_ends = 0;
+  RowState<Sink> row{sure, &planes, n, y, &sink};
   const std::uint8_t* e_above = planes[0][0];
   const std::uint8_t* o_above = planes[0][1];
   const std::uint8_t* e_here = planes[1][0];
@@ -168,16 +270,10 @@ SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const
     // vertical o_above[i], o_below[i]; diagonals e_above/e_below[i], [i + 1].
     const Vec eh0 = load(e_here + i);
     const Vec oh0 = load(o_here + i);
-    const Vec oh_left = load(o_here + i - 1);
-    const Vec eh_right = load(e_here + i + 1);
-    const Vec ea0 = load(e_above + i);
-    const Vec eb0 = load(e_below + i);
-    const Vec oa0 = load(o_above + i);
-    const Vec ob0 = load(o_below + i);
-    const Vec hor0 = avg(oh_left, oh0);
-    const Vec vert0 = avg(ea0, eb0);
-    const Vec hor1 = avg(eh0, eh_right);
-    const Vec vert1 = avg(oa0, ob0);
+    const Vec hor0 = avg(load(o_here + i - 1), oh0);
+    const Vec vert0 = avg(load(e_above + i), load(e_below + i));
+    const Vec hor1 = avg(eh0, load(e_here + i + 1));
+    const Vec vert1 = avg(load(o_above + i), load(o_below + i));
     // Screen colours: 4-sample means as avg of avgs (exact or one high).
     Vec g4_0 = vert0, other4_0 = vert0, g4_1 = vert1, other4_1 = vert1;
     if constexpr (kRb0) {
@@ -193,74 +289,11 @@ SACCADE_KERNEL_TARGET inline void screen_row_sites(const GroupVec* groups, const
     site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
     const Vec pass0 = screen_pass<kGroups, kLean>(groups, r0, g0, b0);
     const Vec pass1 = screen_pass<kGroups, kLean>(groups, r1, g1, b1);
-    if (__builtin_expect(!any_nonzero(or_(pass0, pass1)), 1)) {
-      continue;  // the common case: no pixel of the block passes
-    }
-    std::uint64_t bits0 = nonzero_bits(pass0);
-    std::uint64_t bits1 = nonzero_bits(pass1);
-    const int lanes = n - i < kLanes ? n - i : kLanes;
-    const std::uint64_t valid = lanes >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << lanes) - 1;
-    bits0 &= valid;
-    bits1 &= valid;
-    // Exact colours for the survivors: the 4-sample means again, with the rounding corrected.
-    if constexpr (kRb0) {
-      g4_0 = mean4_exact(oh_left, oh0, ea0, eb0);
-      other4_0 = mean4_exact(load(o_above + i - 1), load(o_below + i - 1), oa0, ob0);
-      site_rgb<kSite0>(eh0, hor0, vert0, g4_0, other4_0, r0, g0, b0);
-    }
-    if constexpr (kRb1) {
-      g4_1 = mean4_exact(eh0, eh_right, oa0, ob0);
-      other4_1 = mean4_exact(ea0, eb0, load(e_above + i + 1), load(e_below + i + 1));
-      site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
-    }
-    if constexpr (Sink::kSureAccept) {
-      // Selected without the table: count, column sum (x = 2 (i + lane) + parity) and border.
-      const std::uint64_t sure0 = bits0 & ~nonzero_bits(sure_fail_any<kGroups>(sure, r0, g0, b0));
-      const std::uint64_t sure1 = bits1 & ~nonzero_bits(sure_fail_any<kGroups>(sure, r1, g1, b1));
-      const int count0 = __builtin_popcountll(sure0);
-      const int count1 = __builtin_popcountll(sure1);
-      row_m0 += count0 + count1;
-      row_mx += count0 * 2 * i + count1 * (2 * i + 1) + 2 * (bit_index_sum(sure0) + bit_index_sum(sure1));
-      if (i == 0) {
-        row_ends += static_cast<int>(sure0 & 1);  // X = 0
-      }
-      if (last_x / 2 - i < kLanes) {
-        row_ends += static_cast<int>((sure1 >> (last_x / 2 - i)) & 1);  // X = W - 1
-      }
-      bits0 &= ~sure0;
-      bits1 &= ~sure1;
-      if ((bits0 | bits1) == 0) {
-        continue;
-      }
-    }
-    alignas(32) std::uint8_t colours[2][3][kLanes];
-    store(colours[0][0], r0);
-    store(colours[0][1], g0);
-    store(colours[0][2], b0);
-    store(colours[1][0], r1);
-    store(colours[1][1], g1);
-    store(colours[1][2], b1);
-    // Survivors: the even columns of the block, then the odd ones.
-    while (bits0 != 0) {
-      const int lane = __builtin_ctzll(bits0);
-      bits0 &= bits0 - 1;
-      const int x = 2 * (i + lane);
-      const int one = sink.decide(x, y, colours[0][0][lane], colours[0][1][lane], colours[0][2][lane]);
-      row_m0 += one;
-      row_mx += one * x;
-      row_ends += one & static_cast<int>(x == 0);
-    }
-    while (bits1 != 0) {
-      const int lane = __builtin_ctzll(bits1);
-      bits1 &= bits1 - 1;
-      const int x = 2 * (i + lane) + 1;
-      const int one = sink.decide(x, y, colours[1][0][lane], colours[1][1][lane], colours[1][2][lane]);
-      row_m0 += one;
-      row_mx += one * x;
-      row_ends += one & static_cast<int>(x == last_x);
+    if (__builtin_expect(any_nonzero(or_(pass0, pass1)), 0)) {  // rare: most blocks have no survivor
+      block_survivors<kSite0, kSite1, kGroups>(row, i, nonzero_bits(pass0), nonzero_bits(pass1));
     }
   }
-  sink.end_row(y, row_m0, row_mx, row_ends);
+  sink.end_row(y, row.m0, row.mx, row.ends);
 }
 
 // Site kinds (even column, odd column) of a row whose samples are colours c0, c1 (0 R, 1 G, 2 B):
