@@ -36,8 +36,10 @@ SACCADE_KERNEL_TARGET inline void deinterleave(const std::uint8_t* raw, int n, s
     e[i] = raw[2 * i];
     o[i] = raw[2 * i + 1];
   }
-  o[-1] = o[0];     // pixel column -1 reflects to column 1
-  e[n] = e[n - 1];  // pixel column 2n reflects to column 2n - 2
+  // From the raw row, not from the planes just stored (a byte load from a vector store that has
+  // not retired stalls).
+  o[-1] = raw[1];          // pixel column -1 reflects to column 1
+  e[n] = raw[2 * n - 2];   // pixel column 2n reflects to column 2n - 2
 }
 
 // Site kinds of one column parity of a row: an R or a B sample, or a G sample whose row's other
