@@ -137,6 +137,27 @@ ScreenSetup make_screen_setup(const HueThresholds& thresholds, const HueDecision
     const double t_lo = (offset - thresholds.hue_half_width_deg) / 60.0 + kSureMargin;
     const int up = t_hi > 0.0 ? largest_power_below(t_hi) : -1;
     const int down = t_lo < 0.0 ? largest_power_below(-t_lo) : -1;
+    // Converse: the largest k whose hues 120 c + 60 [2^-k, 1] (sign +1) or 120 c - 60 [2^-k, 1]
+    // (sign -1) all lie in the window's complement [offset + half, offset - half + 360] (relative
+    // to 120 c), narrowed by the margin.
+    const auto reject_shift = [&](double sign) {
+      const double gap_start = offset + thresholds.hue_half_width_deg + kSureMargin;
+      const double gap_length = 360.0 - 2.0 * thresholds.hue_half_width_deg - 2.0 * kSureMargin;
+      int best = -1;
+      for (int k = 0; k <= kMaxShift; ++k) {
+        const double lo = sign > 0 ? 60.0 * std::ldexp(1.0, -k) : -60.0;
+        const double hi = sign > 0 ? 60.0 : -60.0 * std::ldexp(1.0, -k);
+        const double start = gap_start + std::fmod(std::fmod(lo - gap_start, 360.0) + 360.0, 360.0);
+        if (gap_length > 0.0 && start - gap_start + (hi - lo) <= gap_length) {
+          best = k;
+        }
+      }
+      return best;
+    };
+    if ((setup.group_mask & (1 << ch)) != 0) {
+      sure.reject_up = reject_shift(1.0);
+      sure.reject_down = reject_shift(-1.0);
+    }
     if ((setup.group_mask & (1 << ch)) != 0 && v_min <= 255 && shift_s >= 0 && up >= 0 && down >= 0) {
       sure.enabled = true;
       sure.shift_s = shift_s;
@@ -230,6 +251,24 @@ bool sure_accepts(const ScreenSetup& setup, int r, int g, int b) noexcept {
     const int d = top - m;
     if (top >= next && top >= prev && top >= s.v_min && m <= (top >> s.shift_s) &&
         next - prev <= (d >> s.shift_up) && prev - next <= (d >> s.shift_down)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool sure_rejects(const ScreenSetup& setup, int r, int g, int b) noexcept {
+  const std::array<int, 3> x{r, g, b};
+  for (const SureGroup& s : setup.sure) {
+    const int top = x[static_cast<std::size_t>(s.channel)];
+    const int next = x[static_cast<std::size_t>((s.channel + 1) % 3)];
+    const int prev = x[static_cast<std::size_t>((s.channel + 2) % 3)];
+    if (top < next || top < prev) {
+      continue;
+    }
+    const int d = top - std::min(next, prev);
+    if ((s.reject_up >= 0 && next - prev > (d >> s.reject_up)) ||
+        (s.reject_down >= 0 && prev - next > (d >> s.reject_down))) {
       return true;
     }
   }

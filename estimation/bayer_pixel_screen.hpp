@@ -63,6 +63,13 @@ struct SureGroup {
   int shift_s = 0;      ///< S: min(others) <= x_c >> shift_s
   int shift_up = 0;     ///< hue: x_next - x_prev <= d >> shift_up
   int shift_down = 0;   ///< hue: x_prev - x_next <= d >> shift_down
+  /// The converse for the survivors it leaves: where x_c >= both others and
+  /// x_next - x_prev > d >> reject_up (t > 2^-reject_up), or x_prev - x_next > d >> reject_down,
+  /// the hue is outside the window and eq. (8) rejects. -1: no such bound. Chosen so that the
+  /// hues 120 c + 60 [2^-k, 1] (or 120 c - 60 [2^-k, 1]) lie outside the window by 1e-6 deg
+  /// (checked with the others on all 2^24 colours).
+  int reject_up = -1;
+  int reject_down = -1;
 };
 
 struct ScreenSetup {
@@ -84,6 +91,9 @@ bool screen_passes(const ScreenSetup& setup, int r, int g, int b) noexcept;
 
 /// Whether one colour meets the sufficient condition (scalar form of the SIMD test).
 bool sure_accepts(const ScreenSetup& setup, int r, int g, int b) noexcept;
+
+/// Whether one colour is rejected by SureGroup's converse bounds (scalar form of the SIMD test).
+bool sure_rejects(const ScreenSetup& setup, int r, int g, int b) noexcept;
 
 /// Largest frame width [px] the kernels take (their row planes live on the stack).
 inline constexpr int kMaxScreenWidth = 2048;

@@ -97,35 +97,52 @@ SACCADE_KERNEL_TARGET inline Vec screen_pass(const GroupVec* groups, Vec r, Vec 
 struct SureVec {
   Vec v_min, disabled;
   Shift s, up, down;
+  Vec reject_up_on, reject_down_on;  // all ones where the converse bound exists
+  Shift reject_up, reject_down;
 };
 
-// Zero lanes: the colour meets channel c's sufficient condition (top = x_c, next, prev as in
-// SureGroup). Where top is not the largest channel, d wraps, but the first term fails then.
-SACCADE_KERNEL_TARGET inline Vec sure_fail(const SureVec& sv, Vec top, Vec next, Vec prev) {
+// Channel c's sufficient condition and its converse (top = x_c, next, prev as in SureGroup):
+// `fail` is zero in the lanes that meet the condition, `reject` non-zero in those the converse
+// rejects. Where top is not the largest channel, d wraps, but `largest` is non-zero there.
+SACCADE_KERNEL_TARGET inline void sure_classify(const SureVec& sv, Vec top, Vec next, Vec prev, Vec& fail,
+                                                Vec& reject) {
   const Vec m = min8(next, prev);
   const Vec d = sub8(top, m);
-  Vec fail = or_(subs(next, top), subs(prev, top));
-  fail = or_(fail, subs(sv.v_min, top));
+  const Vec up = subs(next, prev);
+  const Vec down = subs(prev, next);
+  const Vec largest = or_(subs(next, top), subs(prev, top));
+  fail = or_(largest, subs(sv.v_min, top));
   fail = or_(fail, subs(m, srl8(top, sv.s)));
-  fail = or_(fail, subs(subs(next, prev), srl8(d, sv.up)));
-  fail = or_(fail, subs(subs(prev, next), srl8(d, sv.down)));
-  return or_(fail, sv.disabled);
+  fail = or_(fail, subs(up, srl8(d, sv.up)));
+  fail = or_(fail, subs(down, srl8(d, sv.down)));
+  fail = or_(fail, sv.disabled);
+  const Vec beyond = or_(and_(subs(up, srl8(d, sv.reject_up)), sv.reject_up_on),
+                         and_(subs(down, srl8(d, sv.reject_down)), sv.reject_down_on));
+  reject = subs(beyond, largest);  // non-zero only where top is the largest (largest = 0)
 }
 
-// Zero lanes: some group's sufficient condition holds.
+// fail: zero lanes where some group's sufficient condition holds; reject: non-zero lanes where
+// some group's converse rejects.
 template <int kGroups>
-SACCADE_KERNEL_TARGET inline Vec sure_fail_any(const SureVec* sure, Vec r, Vec g, Vec b) {
-  Vec fail = set1(0xFF);
+SACCADE_KERNEL_TARGET inline void sure_classify_any(const SureVec* sure, Vec r, Vec g, Vec b, Vec& fail, Vec& reject) {
+  fail = set1(0xFF);
+  reject = set1(0);
+  Vec f, j;
   if constexpr ((kGroups & 1) != 0) {
-    fail = sure_fail(sure[0], r, g, b);
+    sure_classify(sure[0], r, g, b, f, j);
+    fail = f;
+    reject = j;
   }
   if constexpr ((kGroups & 2) != 0) {
-    fail = min8(fail, sure_fail(sure[1], g, b, r));
+    sure_classify(sure[1], g, b, r, f, j);
+    fail = min8(fail, f);
+    reject = or_(reject, j);
   }
   if constexpr ((kGroups & 4) != 0) {
-    fail = min8(fail, sure_fail(sure[2], b, r, g));
+    sure_classify(sure[2], b, r, g, f, j);
+    fail = min8(fail, f);
+    reject = or_(reject, j);
   }
-  return fail;
 }
 
 // (R, G, B) of one site kind from its own sample, the horizontal and vertical pair means and the
@@ -199,8 +216,11 @@ SACCADE_KERNEL_TARGET __attribute__((noinline)) void block_survivors(RowState<Si
   site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
   if constexpr (Sink::kSureAccept) {
     // Selected without the table: count, column sum (x = 2 (i + lane) + parity) and border.
-    const std::uint64_t sure0 = bits0 & ~nonzero_bits(sure_fail_any<kGroups>(row.sure, r0, g0, b0));
-    const std::uint64_t sure1 = bits1 & ~nonzero_bits(sure_fail_any<kGroups>(row.sure, r1, g1, b1));
+    Vec fail0, reject0, fail1, reject1;
+    sure_classify_any<kGroups>(row.sure, r0, g0, b0, fail0, reject0);
+    sure_classify_any<kGroups>(row.sure, r1, g1, b1, fail1, reject1);
+    const std::uint64_t sure0 = bits0 & ~nonzero_bits(fail0);
+    const std::uint64_t sure1 = bits1 & ~nonzero_bits(fail1);
     const int count0 = __builtin_popcountll(sure0);
     const int count1 = __builtin_popcountll(sure1);
     row.m0 += count0 + count1;
@@ -211,8 +231,8 @@ SACCADE_KERNEL_TARGET __attribute__((noinline)) void block_survivors(RowState<Si
     if (last_x / 2 - i < kLanes) {
       row.ends += static_cast<int>((sure1 >> (last_x / 2 - i)) & 1);  // X = W - 1
     }
-    bits0 &= ~sure0;
-    bits1 &= ~sure1;
+    bits0 &= ~(sure0 | nonzero_bits(reject0));  // the table decides the rest
+    bits1 &= ~(sure1 | nonzero_bits(reject1));
     if ((bits0 | bits1) == 0) {
       return;
     }
@@ -317,8 +337,15 @@ SACCADE_KERNEL_TARGET void screen_frame_groups(const ScreenSetup& setup, const s
   SureVec sure[3];
   for (int c = 0; c < 3; ++c) {
     const SureGroup& sg = setup.sure[static_cast<std::size_t>(c)];
-    sure[c] = SureVec{set1(sg.enabled ? sg.v_min : 0), set1(sg.enabled ? 0 : 0xFF), make_shift(sg.shift_s),
-                      make_shift(sg.shift_up), make_shift(sg.shift_down)};
+    sure[c] = SureVec{set1(sg.enabled ? sg.v_min : 0),
+                      set1(sg.enabled ? 0 : 0xFF),
+                      make_shift(sg.shift_s),
+                      make_shift(sg.shift_up),
+                      make_shift(sg.shift_down),
+                      set1((setup.group_mask & (1 << c)) != 0 && sg.reject_up >= 0 ? 0xFF : 0),
+                      set1((setup.group_mask & (1 << c)) != 0 && sg.reject_down >= 0 ? 0xFF : 0),
+                      make_shift(sg.reject_up >= 0 ? sg.reject_up : 0),
+                      make_shift(sg.reject_down >= 0 ? sg.reject_down : 0)};
   }
   const int n = width / 2;
   // Even- and odd-column planes of three pixel rows (a ring indexed by y mod 3), padded for the

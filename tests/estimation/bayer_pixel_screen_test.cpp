@@ -28,7 +28,7 @@ std::vector<HueThresholds> threshold_sets() {
 }
 
 // The same pass over the cube checks the sufficient condition (SureGroup): it holds only for
-// colours eq. (8) accepts.
+// colours eq. (8) accepts, and its converse only for colours eq. (8) rejects.
 TEST(BayerPixelScreen, PassesEveryColourEq8Accepts) {
   const std::array<int, 4> rggb{0, 1, 1, 2};
   for (const HueThresholds& t : threshold_sets()) {
@@ -39,6 +39,8 @@ TEST(BayerPixelScreen, PassesEveryColourEq8Accepts) {
     long passed = 0;
     long sure = 0;
     long sure_wrong = 0;
+    long rejected = 0;
+    long reject_wrong = 0;
     for (int r = 0; r < 256; ++r) {
       for (int g = 0; g < 256; ++g) {
         for (int b = 0; b < 256; ++b) {
@@ -50,11 +52,15 @@ TEST(BayerPixelScreen, PassesEveryColourEq8Accepts) {
           missed += accept && !pass ? 1 : 0;
           sure += is_sure ? 1 : 0;
           sure_wrong += is_sure && !accept ? 1 : 0;
+          const bool is_rejected = internal::sure_rejects(setup, r, g, b);
+          rejected += is_rejected ? 1 : 0;
+          reject_wrong += is_rejected && accept ? 1 : 0;
         }
       }
     }
     EXPECT_EQ(missed, 0) << "hue centre " << t.hue_center_deg;
     EXPECT_EQ(sure_wrong, 0) << "hue centre " << t.hue_center_deg;
+    EXPECT_EQ(reject_wrong, 0) << "hue centre " << t.hue_center_deg;
     if (t.hue_center_deg == zhao2011_red_flower_thresholds().hue_center_deg) {
       // Zhao's sufficient condition (next test), counted by hand: R >= 77, m = min(G, B) <=
       // floor(R / 2), the other of G, B within floor((R - m) / 4) of m (so R is the largest).
@@ -109,6 +115,12 @@ TEST(BayerPixelScreen, ZhaoSureAcceptIsTheHandDerivedCondition) {
   EXPECT_EQ(s.sure[0].shift_s, 1);
   EXPECT_EQ(s.sure[0].shift_up, 2);
   EXPECT_EQ(s.sure[0].shift_down, 2);
+  // Converse: 60 * 2^-1 = 30 deg is beyond 18.7 and -30 beyond -15.1; 2^-2 (15 deg) is not
+  // beyond 18.7. So reject_up = reject_down = 1.
+  EXPECT_EQ(s.sure[0].reject_up, 1);
+  EXPECT_EQ(s.sure[0].reject_down, 1);
+  EXPECT_TRUE(internal::sure_rejects(s, 200, 120, 30));   // G - B = 90 > floor(170 / 2)
+  EXPECT_FALSE(internal::sure_rejects(s, 200, 100, 30));  // 70 <= 85: the table decides
   EXPECT_FALSE(s.sure[1].enabled);
   EXPECT_FALSE(s.sure[2].enabled);
   EXPECT_TRUE(internal::sure_accepts(s, 200, 30, 40));   // d = 170, |G - B| = 10 <= 42
