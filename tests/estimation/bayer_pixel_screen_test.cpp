@@ -187,3 +187,83 @@ TEST(BayerPixelScreen, KernelDemosaicIsExact) {
 
 }  // namespace
 }  // namespace saccade::estimation
+
+namespace saccade::estimation {
+namespace {
+
+// Both kernel sets (the SSE2 baseline and the one this CPU runs) give the exact path's M0, MX,
+// MY and n_b (ScreenMode::kExhaustive: eq. (8) decided at every pixel) on frames made to reach
+// every branch of the kernels: 4 x 4 blocks of random colours, half of them reddish (R largest:
+// the sufficient condition, its converse and the table all decide some pixels), 10 % of the
+// pixels replaced by random bytes, red borders (n_b on the selected-without-table path), for all
+// layouts, all threshold sets and a width that is not a multiple of the lanes.
+TEST(BayerPixelScreen, BothKernelSetsEqualTheExactPath) {
+  static const std::array<std::array<int, 4>, 4> kColours{{{0, 1, 1, 2}, {2, 1, 1, 0}, {1, 0, 2, 1}, {1, 2, 0, 1}}};
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::uniform_int_distribution<int> percent(0, 99);
+  std::vector<const internal::ScreenKernels*> kernels{&internal::sse2_screen_kernels(), &internal::screen_kernels()};
+  long sure_pixels = 0;
+  long rejected_pixels = 0;
+  long selected = 0;
+  for (const BayerPattern pattern : {BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG, BayerPattern::kGBRG}) {
+    for (const cv::Size size : {cv::Size(160, 96), cv::Size(100, 36)}) {
+      // Colours in (R, G, B); mosaicked by the layout's site colours.
+      cv::Mat rgb(size, CV_8UC3);
+      for (int by = 0; by < size.height; by += 4) {
+        for (int bx = 0; bx < size.width; bx += 4) {
+          cv::Vec3b c(static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)),
+                      static_cast<std::uint8_t>(byte(rng)));
+          if (percent(rng) < 50) {
+            const int r = 60 + byte(rng) % 196;
+            c = cv::Vec3b(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(byte(rng) % (r + 1)),
+                          static_cast<std::uint8_t>(byte(rng) % (r + 1)));
+          }
+          const bool border = bx == 0 || by == 0 || bx + 4 >= size.width || by + 4 >= size.height;
+          if (border && percent(rng) < 70) {
+            c = cv::Vec3b(200, 30, 40);
+          }
+          rgb(cv::Rect(bx, by, std::min(4, size.width - bx), std::min(4, size.height - by))).setTo(cv::Scalar(c[0], c[1], c[2]));
+        }
+      }
+      const std::array<int, 4>& colour = kColours[static_cast<std::size_t>(pattern)];
+      cv::Mat bayer(size, CV_8UC1);
+      for (int y = 0; y < size.height; ++y) {
+        for (int x = 0; x < size.width; ++x) {
+          bayer.at<std::uint8_t>(y, x) = percent(rng) < 10 ? static_cast<std::uint8_t>(byte(rng))
+                                                           : rgb.at<cv::Vec3b>(y, x)[colour[static_cast<std::size_t>((y % 2) * 2 + x % 2)]];
+        }
+      }
+      for (const HueThresholds& t : threshold_sets()) {
+        const HueDecisionTable table(t);
+        const internal::ScreenSetup setup = internal::make_screen_setup(t, table, colour);
+        const BayerHueFrontEnd exact(t, pattern, size.width, size.height, ScreenMode::kExhaustive);
+        ImageMoments expected;
+        ASSERT_EQ(exact.process(bayer, expected), FrontEndStatus::kOk);
+        selected += expected.m0;
+        for (const internal::ScreenKernels* k : kernels) {
+          const ImageMoments got = k->moments(setup, table, bayer.ptr<std::uint8_t>(0),
+                                              static_cast<std::ptrdiff_t>(bayer.step[0]), size.width, size.height);
+          EXPECT_EQ(got, expected) << k->isa << " pattern " << static_cast<int>(pattern) << " width " << size.width
+                                   << " hue " << t.hue_center_deg;
+        }
+        for (int y = 0; y < size.height; ++y) {
+          for (int x = 0; x < size.width; ++x) {
+            const std::array<int, 3> c = exact.demosaic_rgb(bayer, x, y);
+            sure_pixels += internal::sure_accepts(setup, c[0], c[1], c[2]) ? 1 : 0;
+            rejected_pixels += internal::screen_passes(setup, c[0], c[1], c[2]) &&
+                                       internal::sure_rejects(setup, c[0], c[1], c[2])
+                                   ? 1
+                                   : 0;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(selected, 1000);
+  EXPECT_GT(sure_pixels, 1000);     // the selected-without-table path is taken
+  EXPECT_GT(rejected_pixels, 100);  // and the converse's
+}
+
+}  // namespace
+}  // namespace saccade::estimation
