@@ -48,9 +48,11 @@ enum class FrontEndStatus {
 /// kScreened (the real-time path) demosaics each row exactly in 8-bit SIMD lanes (AVX2 where
 /// the CPU has it, else SSE2) and discards, with a few byte compares per pixel, every pixel
 /// that fails a necessary condition of eq. (8) (internal::ScreenGroup documents it and why it is
-/// necessary); the survivors are decided by eq. (8) exactly. The screen can only discard pixels
-/// eq. (8) rejects, so B, and with it M0, MX, MY and n_b, equal kExhaustive's on every frame
-/// (tests: BayerPixelScreen.*, BayerFrontEnd.ScreenedEqualsExhaustive*).
+/// necessary); the survivors are decided exactly: most in SIMD by a sufficient condition of
+/// eq. (8) or its converse (internal::SureGroup), the rest by HueDecisionTable. Each step
+/// decides only as eq. (8) does, so B, and with it M0, MX, MY and n_b, equal kExhaustive's on
+/// every frame (tests: BayerPixelScreen.*, BayerFrontEnd.ScreenedEqualsExhaustive*,
+/// Zhao2011FrontEndIdentity.*).
 ///
 /// The object is const and holds only parameters; process() is safe to call concurrently.
 class BayerHueFrontEnd {

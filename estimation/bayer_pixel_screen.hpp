@@ -1,9 +1,9 @@
 // The conservative screen of the fused Bayer front end (bayer_front_end.hpp): the exact
-// bilinear demosaic of a whole pixel row in 8-bit SIMD lanes, and on it a necessary condition
-// of Zhao et al.'s eq. (8) made of byte compares, which can only discard pixels that eq. (8)
-// rejects. The pixels it keeps (the survivors, with their demosaiced colour) are then decided
-// exactly by HueDecisionTable. Built for AVX2 and for the SSE2 baseline; the CPU picks at run
-// time.
+// bilinear demosaic of a whole frame, row by row, in 8-bit SIMD lanes; on it a necessary
+// condition of Zhao et al.'s eq. (8) made of byte compares, which can only discard pixels that
+// eq. (8) rejects; then, for the pixels it keeps (the survivors), a sufficient condition and its
+// converse in SIMD and HueDecisionTable for the rest, summed into eq. (9)-(12). Built for AVX2
+// and for the SSE2 baseline; the CPU picks at run time.
 #pragma once
 
 #include <array>

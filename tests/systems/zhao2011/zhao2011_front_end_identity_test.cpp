@@ -3,7 +3,8 @@
 // configs/zhao2011/back_and_forth.yaml, rendered with the shipped renderer settings, the
 // sensor's shot and read noise and each camera's own defocus (the well-focused camera's edges
 // are sharp, with their demosaic fringes). Per frame: M0, MX, MY and n_b of ScreenMode::kScreened
-// equal those of ScreenMode::kExhaustive (eq. (8) decided at every pixel).
+// equal those of ScreenMode::kExhaustive (eq. (8) decided at every pixel), and on every 25th
+// frame the binary image B of both, pixel by pixel.
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
@@ -66,6 +67,12 @@ TEST(Zhao2011FrontEndIdentity, ScreenedEqualsExhaustiveOnClosedLoopFrames) {
       EXPECT_EQ(a.mx, b.mx) << "camera " << i << " t " << t;
       EXPECT_EQ(a.my, b.my) << "camera " << i << " t " << t;
       EXPECT_EQ(a.n_b, b.n_b) << "camera " << i << " t " << t;
+      if (frames % 25 == 0) {
+        // The inspectable path (the kernel handing every survivor over, eq. (8) from the table):
+        // B itself, pixel by pixel.
+        EXPECT_EQ(cv::countNonZero(screened.binary_image(frame) != exact.binary_image(frame)), 0)
+            << "camera " << i << " t " << t;
+      }
       frames_with_target += b.m0 > 0 ? 1 : 0;
       selected += b.m0;
     }
