@@ -102,10 +102,11 @@ struct SureVec {
 };
 
 // Channel c's sufficient condition and its converse (top = x_c, next, prev as in SureGroup):
-// `fail` is zero in the lanes that meet the condition, `reject` non-zero in those the converse
-// rejects. Where top is not the largest channel, d wraps, but `largest` is non-zero there.
+// `fail` is zero in the lanes that meet the condition; the converse rejects the lanes set in
+// `reject` (those where top is the largest channel, `largest` = 0, and the hue is beyond the
+// bound). Where top is not the largest channel, d wraps, but `largest` is non-zero there.
 SACCADE_KERNEL_TARGET inline void sure_classify(const SureVec& sv, Vec top, Vec next, Vec prev, Vec& fail,
-                                                Vec& reject) {
+                                                std::uint64_t& reject) {
   const Vec m = min8(next, prev);
   const Vec d = sub8(top, m);
   const Vec up = subs(next, prev);
@@ -118,16 +119,18 @@ SACCADE_KERNEL_TARGET inline void sure_classify(const SureVec& sv, Vec top, Vec 
   fail = or_(fail, sv.disabled);
   const Vec beyond = or_(and_(subs(up, srl8(d, sv.reject_up)), sv.reject_up_on),
                          and_(subs(down, srl8(d, sv.reject_down)), sv.reject_down_on));
-  reject = subs(beyond, largest);  // non-zero only where top is the largest (largest = 0)
+  reject = nonzero_bits(beyond) & ~nonzero_bits(largest);
 }
 
-// fail: zero lanes where some group's sufficient condition holds; reject: non-zero lanes where
-// some group's converse rejects.
+// fail: zero lanes where some group's sufficient condition holds; reject: the lanes some
+// group's converse rejects.
 template <int kGroups>
-SACCADE_KERNEL_TARGET inline void sure_classify_any(const SureVec* sure, Vec r, Vec g, Vec b, Vec& fail, Vec& reject) {
+SACCADE_KERNEL_TARGET inline void sure_classify_any(const SureVec* sure, Vec r, Vec g, Vec b, Vec& fail,
+                                                    std::uint64_t& reject) {
   fail = set1(0xFF);
-  reject = set1(0);
-  Vec f, j;
+  reject = 0;
+  Vec f;
+  std::uint64_t j;
   if constexpr ((kGroups & 1) != 0) {
     sure_classify(sure[0], r, g, b, f, j);
     fail = f;
@@ -136,12 +139,12 @@ SACCADE_KERNEL_TARGET inline void sure_classify_any(const SureVec* sure, Vec r, 
   if constexpr ((kGroups & 2) != 0) {
     sure_classify(sure[1], g, b, r, f, j);
     fail = min8(fail, f);
-    reject = or_(reject, j);
+    reject |= j;
   }
   if constexpr ((kGroups & 4) != 0) {
     sure_classify(sure[2], b, r, g, f, j);
     fail = min8(fail, f);
-    reject = or_(reject, j);
+    reject |= j;
   }
 }
 
@@ -216,7 +219,8 @@ SACCADE_KERNEL_TARGET __attribute__((noinline)) void block_survivors(RowState<Si
   site_rgb<kSite1>(oh0, hor1, vert1, g4_1, other4_1, r1, g1, b1);
   if constexpr (Sink::kSureAccept) {
     // Selected without the table: count, column sum (x = 2 (i + lane) + parity) and border.
-    Vec fail0, reject0, fail1, reject1;
+    Vec fail0, fail1;
+    std::uint64_t reject0, reject1;
     sure_classify_any<kGroups>(row.sure, r0, g0, b0, fail0, reject0);
     sure_classify_any<kGroups>(row.sure, r1, g1, b1, fail1, reject1);
     const std::uint64_t sure0 = bits0 & ~nonzero_bits(fail0);
@@ -231,8 +235,8 @@ SACCADE_KERNEL_TARGET __attribute__((noinline)) void block_survivors(RowState<Si
     if (last_x / 2 - i < kLanes) {
       row.ends += static_cast<int>((sure1 >> (last_x / 2 - i)) & 1);  // X = W - 1
     }
-    bits0 &= ~(sure0 | nonzero_bits(reject0));  // the table decides the rest
-    bits1 &= ~(sure1 | nonzero_bits(reject1));
+    bits0 &= ~(sure0 | reject0);  // the table decides the rest
+    bits1 &= ~(sure1 | reject1);
     if ((bits0 | bits1) == 0) {
       return;
     }

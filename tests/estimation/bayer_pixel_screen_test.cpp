@@ -24,6 +24,7 @@ std::vector<HueThresholds> threshold_sets() {
       HueThresholds{300.0, 45.0, 0.1, 10.0, 0.0},         // magenta, wide: three sectors
       HueThresholds{200.0, 180.0, 0.0, 0.0, 0.0},         // everything saturated at all
       HueThresholds{240.0, 1.0, 0.9, 200.0, 0.0},         // narrow blue, high S and V
+      HueThresholds{210.0, 130.0, 0.2, 30.0, 0.0},        // wide: R's converse on, G's hues in
   };
 }
 
