@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command: install what is missing, build (warnings are errors) and run the
 # whole GoogleTest suite with ctest (the gate); then, inside the time budget, the same suite
-# under AddressSanitizer + UndefinedBehaviorSanitizer in a second build (it reports; it gates with
-# SACCADE_SANITIZERS_GATE=1), then
+# under AddressSanitizer + UndefinedBehaviorSanitizer in a second build (it gates; with
+# SACCADE_SANITIZERS_GATE=0 it only reports), then
 # each libFuzzer target for a short run when the fuzzers are available (a finding fails).
 #
 # The main job (scripts/main.sh) builds `build/` with the same flags, so the two share one
@@ -15,7 +15,7 @@
 # is stopped and reported as skipped with its reason, never allowed to push the command past
 # the budget. What it compiled stays in ccache, so the next run on the machine completes it.
 #
-#   SACCADE_SANITIZERS_GATE=1   a failing sanitizer suite fails the command (default 0: it reports)
+#   SACCADE_SANITIZERS_GATE=0   a failing sanitizer suite is reported, not a failure (default 1: it gates)
 #   SACCADE_SKIP_SANITIZERS=1   no sanitizer stage
 #   SACCADE_SKIP_FUZZ=1         no fuzz stage
 set -euo pipefail
@@ -23,9 +23,9 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 jobs=$(nproc)
 budget=${SACCADE_TIME_BUDGET_S:-2700}
-# The sanitizer stage gates once it has been seen green on the current tree (issue 18 item 6);
-# until then it reports (SACCADE_SANITIZERS_GATE=1 makes a failure fail the command).
-gate=${SACCADE_SANITIZERS_GATE:-0}
+# The sanitizer stage gates (issue 18 item 6): a failing instrumented build or suite fails the
+# command. A stage the budget cannot fit (a cold cache) is skipped with its reason, not failed.
+gate=${SACCADE_SANITIZERS_GATE:-1}
 # The fuzz build (scripts/fuzz.sh, clang) goes through ccache like the others.
 export CCACHE_BASEDIR="$repo" CCACHE_NOHASHDIR=1
 left() { echo $((budget - SECONDS)); }
