@@ -1,6 +1,6 @@
 # Oike et al. (2007), Sec. 6.1: Table 1 of the three methods against the partner link's delay: 0, 1, 2, 3 frames, everything else
-# as pendulum_realistic.yaml without its drive: and camera_timing: (added after these sweeps were
-# measured; docs/imperfections.md). `saccade simulate configs/oike2007/sweep_partner_delay.yaml` writes
+# as pendulum_realistic.yaml (drive, camera timing and the controller's frame_latency included; the
+# earlier measurement without them is kept in docs/imperfections.md). `saccade simulate configs/oike2007/sweep_partner_delay.yaml` writes
 # sweep_partner_delay.csv and sweep_partner_delay.png (docs/imperfections.md). Each point runs the three
 # methods `runs` times: 12 s of simulated time each (about 12 s wall per method and run here).
 experiment: oike2007_pendulum
@@ -114,6 +114,17 @@ world:
       jitter: 0.01          # s: a command that waits for the inquiry on the same link
     partner_link:
       delay: 0.03           # s: the partner's result of a frame arrives after this frame began (1 frame)
+    drive:
+      backlash: 8.976e-4    # rad: the worm drive's play, ESTIMATED as one position (no PTU-D46 figure published)
+      dead_band: 4.488e-4   # rad/s: speeds go to the unit in whole positions/s; below half of one it stands
+    camera_timing:
+      exposure_jitter: 3.18e-5  # s: +-half an NTSC line (63.6 us): exposure start on the line clock
+      frame_latency: 0.0333333333333333333  # s: one frame, the frame grabber's transfer of the two fields
+
+# The controller's side of the camera latency, as pendulum_realistic.yaml (docs/oike2007.md,
+# "A frame of camera latency").
+controller:
+  frame_latency: 0.0333333333333333333  # s: each frame is taken as exposed this long before it arrived
 
 sweep:
   name: partner_delay
