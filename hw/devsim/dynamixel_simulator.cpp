@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hw/dynamixel/x_series.hpp"
+#include "model/imperfections/backlash.hpp"
 
 namespace saccade::hw::devsim {
 
@@ -29,7 +30,7 @@ DynamixelSimulator::DynamixelSimulator(DynamixelSimConfig config) : config_(std:
     dx::put_u32(&s.table[xs::kVelocityLimit], 330);
     dx::put_u32(&s.table[xs::kMaxPositionLimit], 4095);
     dx::put_u32(&s.table[xs::kMinPositionLimit], 0);
-    s.pos = p0;
+    s.pos = s.load = p0;
     dx::put_u32(&s.table[xs::kGoalPosition], static_cast<std::uint32_t>(p0));
     dx::put_u32(&s.table[xs::kPresentPosition], static_cast<std::uint32_t>(p0));
     servos_.push_back(s);
@@ -62,8 +63,8 @@ void DynamixelSimulator::set_position(std::uint8_t id, double counts) {
   std::lock_guard l(mutex_);
   Servo* s = find(id);
   if (!s) throw std::invalid_argument("DynamixelSimulator::set_position: no servo with ID " + std::to_string(id));
-  s->pos = counts;
-  s->vel = 0.0;
+  s->pos = s->load = counts;
+  s->vel = s->load_vel = 0.0;
   const auto c = static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(counts)));
   dx::put_u32(&s->table[xs::kPresentPosition], c);
   dx::put_u32(&s->table[xs::kGoalPosition], c);
@@ -78,6 +79,25 @@ double DynamixelSimulator::velocity(std::uint8_t id) const {
   std::lock_guard l(mutex_);
   const Servo* s = find(id);
   return s ? s->vel : 0.0;
+}
+double DynamixelSimulator::load_position(std::uint8_t id) const {
+  std::lock_guard l(mutex_);
+  const Servo* s = find(id);
+  return s ? s->load : 0.0;
+}
+double DynamixelSimulator::load_velocity(std::uint8_t id) const {
+  std::lock_guard l(mutex_);
+  const Servo* s = find(id);
+  return s ? s->load_vel : 0.0;
+}
+void DynamixelSimulator::set_backlash(double width) {
+  if (!(std::isfinite(width) && width >= 0.0)) throw std::invalid_argument("DynamixelSimulator: backlash must be finite and >= 0 counts");
+  std::lock_guard l(mutex_);
+  play_ = width;
+  for (auto& s : servos_) {
+    s.load = s.pos;
+    s.load_vel = 0.0;
+  }
 }
 bool DynamixelSimulator::watchdog_tripped(std::uint8_t id) const {
   std::lock_guard l(mutex_);
@@ -248,7 +268,7 @@ void DynamixelSimulator::advance(double dt) {
         target = std::clamp(static_cast<double>(static_cast<std::int32_t>(dx::get_u32(&t[xs::kGoalVelocity]))), -limit, limit);
       } else {
         const double goal = static_cast<double>(static_cast<std::int32_t>(dx::get_u32(&t[xs::kGoalPosition])));
-        const double err_counts = goal - s.pos;
+        const double err_counts = goal - s.load;  // the encoder is on the output shaft
         // Proportional approach capped at the velocity limit (counts -> units: 60 / (0.229 * 4096)).
         target = std::clamp(err_counts * config_.position_gain * 60.0 / (xs::kRpmPerUnit * xs::kCountsPerRev), -limit, limit);
       }
@@ -262,8 +282,15 @@ void DynamixelSimulator::advance(double dt) {
       s.pos = std::clamp(s.pos, static_cast<double>(dx::get_u32(&t[xs::kMinPositionLimit])),
                          static_cast<double>(dx::get_u32(&t[xs::kMaxPositionLimit])));
     }
-    dx::put_u32(&t[xs::kPresentVelocity], static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(s.vel))));
-    dx::put_u32(&t[xs::kPresentPosition], static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(s.pos))));
+    if (play_ > 0.0) {
+      s.load_vel = model::imperfections::play_load_rate(s.load, s.pos, s.vel, play_);
+      s.load = model::imperfections::play_load_angle(s.load, s.pos, play_);
+    } else {
+      s.load = s.pos;
+      s.load_vel = s.vel;
+    }
+    dx::put_u32(&t[xs::kPresentVelocity], static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(s.load_vel))));
+    dx::put_u32(&t[xs::kPresentPosition], static_cast<std::uint32_t>(static_cast<std::int32_t>(std::lround(s.load))));
   }
 }
 

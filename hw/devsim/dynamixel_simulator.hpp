@@ -2,7 +2,10 @@
 // (X-series addresses of hw/dynamixel/x_series.hpp), the Protocol 2.0 instructions ping, read,
 // write, reboot, Sync Read, Fast Sync Read (if configured) and Sync Write, EEPROM write protection while torque is on, a
 // velocity / position motion model with an acceleration limit, the bus watchdog, an
-// injectable hardware alert, an injectable frozen axis, and the fault injection of PtySimulator.
+// injectable hardware alert, an injectable frozen axis, an optional play between the motor and
+// the output shaft (world.imperfections.drive.backlash on `saccade run`: the encoder is on the
+// output shaft, so the position loop and the present position are the load's), and the fault
+// injection of PtySimulator.
 #pragma once
 
 #include <array>
@@ -37,9 +40,18 @@ class DynamixelSimulator final : public PtySimulator {
 
   [[nodiscard]] std::uint32_t table_u32(std::uint8_t id, std::uint16_t address) const;
   [[nodiscard]] std::uint8_t table_u8(std::uint8_t id, std::uint16_t address) const;
-  /// Model position [counts] and velocity [units].
+  /// Model position [counts] and velocity [units] of the motor.
   [[nodiscard]] double position(std::uint8_t id) const;
   [[nodiscard]] double velocity(std::uint8_t id) const;
+  /// The output shaft's (the load's) position [counts] and velocity [units]: what the encoder
+  /// reports and the camera turns with; the motor's without a play.
+  [[nodiscard]] double load_position(std::uint8_t id) const;
+  [[nodiscard]] double load_velocity(std::uint8_t id) const;
+  /// The play (backlash) between the motor and the output shaft of every servo [counts, total
+  /// width, >= 0; 0: none], stepped by model/imperfections/backlash.hpp's play operator at the
+  /// end of every motion step (the motion is monotone within one). Starts with each motor
+  /// centred in its gap. @throws std::invalid_argument for a negative or non-finite width.
+  void set_backlash(double width);
   [[nodiscard]] bool watchdog_tripped(std::uint8_t id) const;
   /// Places servo `id` at `counts` (model, present and goal position), for a run that starts
   /// a simulated head aimed somewhere. @throws std::invalid_argument for an unknown ID.
@@ -60,7 +72,8 @@ class DynamixelSimulator final : public PtySimulator {
   struct Servo {
     std::uint8_t id = 0;
     std::array<std::uint8_t, 256> table{};
-    double pos = 0.0, vel = 0.0;
+    double pos = 0.0, vel = 0.0;             ///< the motor [counts, units]
+    double load = 0.0, load_vel = 0.0;       ///< the output shaft behind the play [counts, units]
     bool alert = false;
     bool watchdog_tripped = false;
     bool frozen = false;
@@ -74,6 +87,7 @@ class DynamixelSimulator final : public PtySimulator {
   std::uint8_t write_table(Servo& s, std::uint16_t address, std::span<const std::uint8_t> data);
 
   DynamixelSimConfig config_;
+  double play_ = 0.0;  ///< backlash [counts]
   std::vector<Servo> servos_;
   dynamixel::PacketDecoder decoder_;
   double since_rx_ = 0.0;

@@ -5,6 +5,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
+
+#include "model/imperfections/backlash.hpp"
 
 namespace saccade::hw::devsim {
 
@@ -30,10 +33,34 @@ int PtuSimulator::halts() const { std::lock_guard l(mutex_); return halts_; }
 double PtuSimulator::pan_acceleration() const { std::lock_guard l(mutex_); return pan_.accel; }
 double PtuSimulator::tilt_acceleration() const { std::lock_guard l(mutex_); return tilt_.accel; }
 
+double PtuSimulator::pan_load() const { std::lock_guard l(mutex_); return pan_.load; }
+double PtuSimulator::tilt_load() const { std::lock_guard l(mutex_); return tilt_.load; }
+double PtuSimulator::pan_load_speed() const { std::lock_guard l(mutex_); return pan_.load_speed; }
+double PtuSimulator::tilt_load_speed() const { std::lock_guard l(mutex_); return tilt_.load_speed; }
+
 void PtuSimulator::set_position(double pan, double tilt) {
   std::lock_guard l(mutex_);
-  pan_.pos = pan_.target_pos = pan;
-  tilt_.pos = tilt_.target_pos = tilt;
+  pan_.pos = pan_.target_pos = pan_.load = pan;
+  tilt_.pos = tilt_.target_pos = tilt_.load = tilt;
+  pan_.load_speed = tilt_.load_speed = 0.0;
+}
+
+void PtuSimulator::set_backlash(double pan_width, double tilt_width) {
+  if (!(std::isfinite(pan_width) && pan_width >= 0.0) || !(std::isfinite(tilt_width) && tilt_width >= 0.0)) {
+    throw std::invalid_argument("PtuSimulator: backlash must be finite and >= 0 positions");
+  }
+  std::lock_guard l(mutex_);
+  pan_.play = pan_width;
+  tilt_.play = tilt_width;
+  for (Axis* a : {&pan_, &tilt_}) {
+    a->load = a->pos;
+    a->load_speed = 0.0;
+  }
+}
+
+void PtuSimulator::step_load(Axis& a) {
+  a.load_speed = model::imperfections::play_load_rate(a.load, a.pos, a.speed, a.play);
+  a.load = model::imperfections::play_load_angle(a.load, a.pos, a.play);
 }
 
 std::size_t PtuSimulator::corrupt_index(std::span<const std::uint8_t> reply) const {
@@ -174,29 +201,34 @@ void PtuSimulator::advance(double dt) {
     }
   }
   for (Axis* a : {&pan_, &tilt_}) {
-    if (frozen_) {
-      a->speed = 0.0;
-      continue;
-    }
-    if (velocity_) {
-      const double dv = a->accel * dt;
-      const double err = a->target_speed - a->speed;
-      a->speed += std::abs(err) <= dv ? err : std::copysign(dv, err);
-    } else {
-      const double err = a->target_pos - a->pos;
-      const double step = a->ps * dt;
-      a->speed = std::abs(err) <= step ? 0.0 : std::copysign(a->ps, err);
-      a->pos += std::abs(err) <= step ? err : std::copysign(step, err);
-      continue;
-    }
-    a->pos += a->speed * dt;
-    const bool over = a->pos > static_cast<double>(a->max), under = a->pos < static_cast<double>(a->min);
-    if (over || under) {
-      a->pos = static_cast<double>(over ? a->max : a->min);
-      a->speed = a->target_speed = 0.0;
-      const std::string ev = std::string("!") + a->letter + eol();
-      send_raw(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(ev.data()), ev.size()));
-    }
+    move(*a, dt);
+    step_load(*a);
+  }
+}
+
+void PtuSimulator::move(Axis& a, double dt) {
+  if (frozen_) {
+    a.speed = 0.0;
+    return;
+  }
+  if (velocity_) {
+    const double dv = a.accel * dt;
+    const double err = a.target_speed - a.speed;
+    a.speed += std::abs(err) <= dv ? err : std::copysign(dv, err);
+  } else {
+    const double err = a.target_pos - a.pos;
+    const double step = a.ps * dt;
+    a.speed = std::abs(err) <= step ? 0.0 : std::copysign(a.ps, err);
+    a.pos += std::abs(err) <= step ? err : std::copysign(step, err);
+    return;
+  }
+  a.pos += a.speed * dt;
+  const bool over = a.pos > static_cast<double>(a.max), under = a.pos < static_cast<double>(a.min);
+  if (over || under) {
+    a.pos = static_cast<double>(over ? a.max : a.min);
+    a.speed = a.target_speed = 0.0;
+    const std::string ev = std::string("!") + a.letter + eol();
+    send_raw(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(ev.data()), ev.size()));
   }
 }
 

@@ -1,8 +1,9 @@
 // Simulated FLIR / Directed Perception PTU on a pseudo-terminal: the ASCII grammar the driver
 // uses (ED/EE, FT/FV, CV/CI, PR/TR, PN/PX/TN/TX, PU/TU/PL/TL, PA/TA, PS/TS, PP/TP, H),
 // power-up echo and verbose feedback, a motion model with speed bounds and acceleration,
-// asynchronous "!P"/"!T" at the limits, an injectable frozen unit, and the fault injection of
-// PtySimulator.
+// asynchronous "!P"/"!T" at the limits, an injectable frozen unit, an optional play between the
+// counted steps and the load (world.imperfections.drive.backlash on `saccade run`), and the
+// fault injection of PtySimulator.
 #pragma once
 
 #include <cstdint>
@@ -46,8 +47,21 @@ class PtuSimulator final : public PtySimulator {
   /// Freezes (or releases) the motion of both axes: the unit goes on answering and accepting
   /// commands, but its positions stay put and its speeds read 0 (an unpowered unit).
   void freeze(bool frozen = true);
-  /// Places the axes (for tests that need known positions).
+  /// Places the axes (for tests that need known positions); the loads with them (the motor
+  /// centred in the play).
   void set_position(double pan, double tilt);
+  /// The play (backlash) between each axis's motor, whose step count PP/TP report, and its
+  /// load, what the camera turns with [positions, total width, >= 0; 0: none]. The load follows
+  /// the play operator of model/imperfections/backlash.hpp, stepped at the end of every motion
+  /// step (the motion is monotone within one, so this is the play of the continuous motion).
+  /// Starts with each motor centred in its gap. @throws std::invalid_argument for a negative or
+  /// non-finite width.
+  void set_backlash(double pan_width, double tilt_width);
+  /// Load angles [positions] and rates [positions/s]: the motor's without a play.
+  [[nodiscard]] double pan_load() const;
+  [[nodiscard]] double tilt_load() const;
+  [[nodiscard]] double pan_load_speed() const;
+  [[nodiscard]] double tilt_load_speed() const;
 
  protected:
   void on_bytes(std::span<const std::uint8_t> bytes) override;
@@ -63,7 +77,13 @@ class PtuSimulator final : public PtySimulator {
     long min, max;
     double accel;  ///< positions/s^2
     double pos = 0.0, speed = 0.0, target_speed = 0.0, target_pos = 0.0, ps = 1000.0;
+    double play = 0.0;                     ///< backlash [positions]
+    double load = 0.0, load_speed = 0.0;   ///< the load behind the play [positions, positions/s]
   };
+  /// One motion step of a (mutex_ held).
+  void move(Axis& a, double dt);
+  /// Steps a's load through the play after a motion step (mutex_ held).
+  static void step_load(Axis& a);
   void execute(const std::string& token);
   void answer(const std::string& token, bool ok, const std::string& terse, const std::string& verbose);
   [[nodiscard]] std::string eol() const { return config_.crlf ? "\r\n" : "\r"; }

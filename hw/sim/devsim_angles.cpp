@@ -19,10 +19,11 @@ DynamixelSimAngles::DynamixelSimAngles(std::shared_ptr<const devsim::DynamixelSi
 PlatformAngles DynamixelSimAngles::angles() const {
   namespace xs = dynamixel::xseries;
   PlatformAngles a;
-  a.pan = (sim_->position(pan_id_) - zero_) * xs::kRadPerCount;
-  a.tilt = (sim_->position(tilt_id_) - zero_) * xs::kRadPerCount;
-  a.pan_rate = sim_->velocity(pan_id_) * xs::kRadPerSecPerUnit;
-  a.tilt_rate = sim_->velocity(tilt_id_) * xs::kRadPerSecPerUnit;
+  // The output shaft's: what the camera turns with (behind the drive's play, if any).
+  a.pan = (sim_->load_position(pan_id_) - zero_) * xs::kRadPerCount;
+  a.tilt = (sim_->load_position(tilt_id_) - zero_) * xs::kRadPerCount;
+  a.pan_rate = sim_->load_velocity(pan_id_) * xs::kRadPerSecPerUnit;
+  a.tilt_rate = sim_->load_velocity(tilt_id_) * xs::kRadPerSecPerUnit;
   return a;
 }
 
@@ -38,10 +39,12 @@ PtuSimAngles::PtuSimAngles(std::shared_ptr<const devsim::PtuSimulator> simulator
 
 PlatformAngles PtuSimAngles::angles() const {
   PlatformAngles a;
-  a.pan = sim_->pan_position() * pan_r_;
-  a.tilt = sim_->tilt_position() * tilt_r_;
-  a.pan_rate = sim_->pan_speed() * pan_r_;
-  a.tilt_rate = sim_->tilt_speed() * tilt_r_;
+  // The load's angles: what the camera turns with (behind the drive's play, if the simulator
+  // has one; PP/TP report the motor's step count).
+  a.pan = sim_->pan_load() * pan_r_;
+  a.tilt = sim_->tilt_load() * tilt_r_;
+  a.pan_rate = sim_->pan_load_speed() * pan_r_;
+  a.tilt_rate = sim_->tilt_load_speed() * tilt_r_;
   return a;
 }
 

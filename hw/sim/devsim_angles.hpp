@@ -3,9 +3,13 @@
 // actually is while the host only knows what the driver reads back over the pty.
 //
 //   Dynamixel (hw/dynamixel/x_series.hpp): angle = (count - zero_count) 2 pi / 4096,
-//                                          rate  = units 0.229 rpm = units 0.229 2 pi / 60 rad/s
+//                                          rate  = units 0.229 rpm = units 0.229 2 pi / 60 rad/s,
+//                                          of the output shaft (DynamixelSimulator::set_backlash;
+//                                          without a play, the motor's)
 //   PTU (hw/ptu/ptu_device.hpp):           angle = positions r, rate = (positions/s) r,
-//                                          r = resolution [arc-seconds] pi / (180 3600)
+//                                          r = resolution [arc-seconds] pi / (180 3600),
+//                                          of the load behind the unit's play (PtuSimulator::
+//                                          set_backlash; without one, the motor's)
 // Signs are the drivers' (positive counts = positive angle), which configs must match to the
 // CameraHead's convention (positive pan towards +x, positive tilt up).
 #pragma once

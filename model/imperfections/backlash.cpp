@@ -19,18 +19,24 @@ Backlash::Backlash(const BacklashParams& params) : params_(params) {
   declare_discrete_state(2);
 }
 
-BlockState Backlash::initial_state() const { return BlockState{Eigen::VectorXd(), params_.initial_load_angles}; }
-
-double Backlash::load_angle(double held, double motor) const {
-  const double half = 0.5 * params_.width;
+double play_load_angle(double held, double motor, double width) {
+  const double half = 0.5 * width;
   return std::clamp(held, motor - half, motor + half);
 }
 
-double Backlash::load_rate(double held, double motor, double motor_rate) const {
-  const double half = 0.5 * params_.width;
+double play_load_rate(double held, double motor, double motor_rate, double width) {
+  const double half = 0.5 * width;
   const bool forward = held <= motor - half && motor_rate > 0.0;   // the lower flank pushes the load up
   const bool backward = held >= motor + half && motor_rate < 0.0;  // the upper flank pushes it down
   return forward || backward ? motor_rate : 0.0;
+}
+
+BlockState Backlash::initial_state() const { return BlockState{Eigen::VectorXd(), params_.initial_load_angles}; }
+
+double Backlash::load_angle(double held, double motor) const { return play_load_angle(held, motor, params_.width); }
+
+double Backlash::load_rate(double held, double motor, double motor_rate) const {
+  return play_load_rate(held, motor, motor_rate, params_.width);
 }
 
 void Backlash::update(double, const BlockState& x, const InputPorts& u, Eigen::Ref<Eigen::VectorXd> xd_next) const {

@@ -33,6 +33,14 @@
 
 namespace saccade::model::imperfections {
 
+/// The play operator's one step, per axis: the load angle for the last load angle `held`, the
+/// motor angle `motor` and the play's total width `width` (clamp(held, motor - b/2, motor + b/2)).
+/// The one definition of the play: the simulation's Backlash block and the device simulators of
+/// `saccade run` (hw/devsim) both step it.
+[[nodiscard]] double play_load_angle(double held, double motor, double width);
+/// The load's rate under the play: the motor's while a flank pushes the load, else 0.
+[[nodiscard]] double play_load_rate(double held, double motor, double motor_rate, double width);
+
 struct BacklashParams {
   double width = 0.0;         ///< b, the play's total width: the lost motion of a reversal [rad], >= 0
   double step = 1.0 / 1200.0; ///< h, the update step [s], > 0

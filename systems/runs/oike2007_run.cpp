@@ -21,8 +21,9 @@
 //   world: {...}                             only for sim: cameras (simulated_world_config.hpp);
 //                                            platforms ptu_left / ptu_right, both devsim+ptu:;
 //                                            the paper config's world.imperfections act on the
-//                                            simulated devices where they apply, the rest is
-//                                            refused naming the key (check_run_imperfections)
+//                                            simulated devices where they apply (drive.backlash:
+//                                            the simulated PTUs' play), the rest is refused
+//                                            naming the key (check_run_imperfections)
 //   status_line: true
 //   loop: {...}                              hw/loop_config.hpp (period = 1 / frame_rate)
 //   safety: {limit_action, stale_timeout_s, reaction_time_s, stall_time_s, stall_min_rate_rad_s,
@@ -241,7 +242,10 @@ class Oike2007Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = oike::OikeSystemConfig::from_yaml(doc.root());
-      check_run_imperfections(doc.root(), system_.imperfections);
+      // The drive's play is the world's (applied from the `world.scene` config to the
+      // simulated units, read_initial_boxes); without a world, a real unit's play is its own.
+      check_run_imperfections(doc.root(), system_.imperfections,
+                              {root.optional_child("world").has_value(), "there is no `world:` section (a real unit's play is its own)"});
       // On hardware a frame's age comes from its stamp (exposure_angles_<side>); the
       // simulation's model of a known grabber latency is not wired into this boundary.
       if (system_.camera_latency.frame_latency > 0.0) {
@@ -574,6 +578,8 @@ class Oike2007Run final : public LoopRun {
     const hw::devsim::PtuSimConfig sim;
     constexpr double kArcsec = std::numbers::pi / (180.0 * 3600.0);
     ptu->set_position(q0[0] / (sim.pan_resolution * kArcsec), q0[1] / (sim.tilt_resolution * kArcsec));
+    // The world's play between the counted steps and the camera (world.imperfections.drive.backlash).
+    ptu->set_backlash(backlash_ / (sim.pan_resolution * kArcsec), backlash_ / (sim.tilt_resolution * kArcsec));
   }
 
 
@@ -583,7 +589,11 @@ class Oike2007Run final : public LoopRun {
     if (world_) {
       const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
       const oike::OikeSystemConfig wc = oike::OikeSystemConfig::from_yaml(doc.root());
-      check_run_imperfections(doc.root(), wc.imperfections);
+      // The play lives in the simulated PTU (PtuSimulator::set_backlash); a devsim+visca
+      // camera's pan-tilt model has none.
+      const bool all_ptu = pan_tilt_[0].rfind("devsim+ptu:", 0) == 0 && pan_tilt_[1].rfind("devsim+ptu:", 0) == 0;
+      check_run_imperfections(doc.root(), wc.imperfections, {all_ptu, "a devsim+visca: unit's pan-tilt model has no play"});
+      backlash_ = wc.imperfections.drive.backlash;
       const oike::OikeScene scene = oike::OikeScene::from_yaml(doc.root().child("scene"), duration_);
       const Eigen::Vector3d p0 = scene.trajectory->at(0.0).p_W;
       for (int i = 0; i < 2; ++i) {
@@ -620,6 +630,7 @@ class Oike2007Run final : public LoopRun {
   hw::CameraSetConfig camera_set_;
   std::array<std::string, 2> pan_tilt_;
   std::optional<WorldConfig> world_;
+  double backlash_ = 0.0;  ///< the world's drive play [rad] (world.imperfections.drive.backlash), set on the simulated PTUs
   std::array<cv::Rect, 2> boxes_;
   std::array<Eigen::Vector2d, 2> start_angles_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   safety::SafetyConfig safety_;

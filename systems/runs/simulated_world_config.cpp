@@ -87,7 +87,8 @@ std::shared_ptr<hw::sim::SimulatedWorld> oike_world(const model::config::ConfigN
 
 }  // namespace
 
-void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w) {
+void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w,
+                             const RunDrive& drive) {
   const auto world = root.optional_child("world");
   const auto imp = world ? world->optional_child("imperfections") : std::nullopt;
   if (!imp) return;
@@ -99,11 +100,15 @@ void check_run_imperfections(const model::config::ConfigNode& root, const model:
   if (w.pan_tilt_readout.resolution > 0.0) imp->fail("pan_tilt_readout.resolution", kDriver);
   if (w.pan_tilt_readout.delay > 0.0) imp->fail("pan_tilt_readout.delay", kDriver);
   if (w.command_link.jitter > 0.0) imp->fail("command_link.jitter", kDriver);
-  constexpr const char* kDrive =
-      "is not modelled by `saccade run`: the device simulators' motion models (hw/devsim) have no play or dead band "
-      "(saccade simulate models it)";
-  if (w.drive.backlash > 0.0) imp->fail("drive.backlash", kDrive);
-  if (w.drive.dead_band > 0.0) imp->fail("drive.dead_band", kDrive);
+  if (w.drive.backlash > 0.0 && !drive.backlash) {
+    imp->fail("drive.backlash", fmt::format("is not modelled by `saccade run` here: {} (saccade simulate models it)", drive.why_not));
+  }
+  constexpr const char* kDeadBand =
+      "is not modelled by `saccade run`: the command reaches the unit through its real driver, whose protocol sets the "
+      "dead band (devsim+ptu: speeds go out in whole positions per second, and 0 below the unit's base speed; "
+      "devsim+dynamixel: position goals, the simulator's position loop has no PWM stage), and the device simulators "
+      "add none (saccade simulate models it)";
+  if (w.drive.dead_band > 0.0) imp->fail("drive.dead_band", kDeadBand);
 }
 
 WorldConfig WorldConfig::from_yaml(const model::config::ConfigNode& node) {

@@ -23,9 +23,11 @@
 // the paper's own reader) act on the run's simulated devices where they apply on the device
 // side, as in simulate: the calibration error (the true head the sim: cameras render through),
 // the camera timing (exposure-start jitter, frame latency), the illumination, the lens PSF and
-// OLPF and the cameras' auto exposure / white balance (Oike et al.; hw/sim/sim_frame_source.hpp).
-// The partner link is the controller's (its tracker block, from the `system:` config). The rest
-// is refused by check_run_imperfections (see there).
+// OLPF and the cameras' auto exposure / white balance (Oike et al.; hw/sim/sim_frame_source.hpp),
+// and for Oike et al. on devsim+ptu: units the drive's play (the run sets it on each simulated
+// PTU: the camera turns with the load behind it). The partner link is the controller's (its
+// tracker block, from the `system:` config). The rest is refused by check_run_imperfections
+// (see there).
 //
 // The world's keys are read by this document's strict reader (unknown keys are errors). The
 // paper config is read by that paper's own strict parser, which names its file and key for a
@@ -69,17 +71,29 @@ using PlatformAngleMap = std::map<std::string, std::shared_ptr<const hw::sim::Pa
 /// Zoom-focus device name -> the true positions of that simulated lens.
 using LensPositionMap = std::map<std::string, std::shared_ptr<const hw::sim::LensPositionProvider>>;
 
+/// Whether a run's simulated units model world.imperfections.drive.backlash (the world's play
+/// between each unit's motor and the camera: hw/devsim's PtuSimulator::set_backlash), and if
+/// not, why (the refusal's reason).
+struct RunDrive {
+  bool backlash = false;
+  std::string why_not = "the device simulators' motion models (hw/devsim) of this run have no play";
+};
+
 /// Refuses what of `w` (read from paper config `root` by its paper's reader) a `saccade run`
 /// cannot model, naming the key and why (`FILE: world.imperfections.KEY: ...`):
 ///   pan_tilt_readout, command_link   the controller reads and commands the unit through its
 ///                                    real driver: the readout's resolution and delay and the
 ///                                    command latency are the protocol's and the link's;
-///   drive                            the device simulators (hw/devsim) have no play or dead band.
+///   drive.dead_band                  likewise the protocol's (whole positions per second, the
+///                                    unit's base speed; DYNAMIXEL position goals);
+///   drive.backlash                   unless `drive.backlash` (Oike et al. on devsim+ptu: units:
+///                                    the simulated PTU's play, stepped by simulate's operator).
 /// Both papers' worlds render the camera side (timing, illumination, optics; auto exposure where
 /// the paper's reader accepts it) through the simulation's own functions.
 /// A section whose values are all off passes: it is today's run.
 /// @throws model::config::ConfigError.
-void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w);
+void check_run_imperfections(const model::config::ConfigNode& root, const model::imperfections::WorldImperfections& w,
+                             const RunDrive& drive = {});
 
 /// Loads the paper config and builds the world. `duration` [s] bounds tabulated trajectories
 /// (Oike et al.'s pendulum); `epoch` is the clock time at which scene time is 0.

@@ -206,7 +206,10 @@ class Zhao2011Run final : public LoopRun {
       const std::string file = root.resolve_path(root.get<std::string>("system"));
       const auto doc = model::config::ConfigDocument::load_file(file);
       system_ = zhao2011::parse_zhao2011_config(doc.root());
-      check_run_imperfections(doc.root(), system_.imperfections);
+      // The drive's play is the world's (applied from the `world.scene` config to the simulated
+      // servos, place_simulated_head); without a world, a real servo's play is its own.
+      check_run_imperfections(doc.root(), system_.imperfections,
+                              {root.optional_child("world").has_value(), "there is no `world:` section (a real servo's play is its own)"});
     }
     const std::vector<std::string> camera_names(zhao2011::kCameraNames.begin(), zhao2011::kCameraNames.end());
     camera_set_ = hw::read_camera_set_config(root, camera_names, "Zhao et al.'s four heads");
@@ -225,7 +228,9 @@ class Zhao2011Run final : public LoopRun {
       const auto doc = model::config::ConfigDocument::load_file(world_->scene_file);
       if (doc.root().get<std::string>("experiment") == "zhao2011") {
         truth_ = zhao2011::parse_zhao2011_config(doc.root());
-        check_run_imperfections(doc.root(), truth_->imperfections);
+        // The play lives in the simulated DYNAMIXEL servos (DynamixelSimulator::set_backlash).
+        check_run_imperfections(doc.root(), truth_->imperfections,
+                                {pan_tilt_.rfind("devsim+dynamixel:", 0) == 0, "only a devsim+dynamixel: head models the play"});
         start_angles_ = zhao2011::start_angles(*truth_);
       }
     }
@@ -367,13 +372,18 @@ class Zhao2011Run final : public LoopRun {
   // the head aimed at the target's t = 0 position with that as the controller's reference
   // (zhao2011_system.cpp): the run does the same to the simulated servos, in their counts
   // (hw/dynamixel/x_series.hpp: angle = (count - 2048) 2 pi / 4096).
+  // The world's drive play (world.imperfections.drive.backlash) goes onto the servos too.
   void place_simulated_head(hw::devsim::DevsimPanTilt& unit) const {
-    if (start_angles_.isZero()) return;
+    const double backlash = truth_ ? truth_->imperfections.drive.backlash : 0.0;
+    if (start_angles_.isZero() && backlash == 0.0) return;
     auto* dxl = dynamic_cast<hw::devsim::DynamixelSimulator*>(&unit.simulator());
     if (!dxl) throw std::runtime_error("zhao2011: aiming a simulated head needs a devsim+dynamixel: unit");
     const auto ids = pan_tilt_ids();
     namespace xs = hw::dynamixel::xseries;
-    for (int i = 0; i < 2; ++i) dxl->set_position(ids[static_cast<size_t>(i)], xs::kCenterCount + start_angles_[i] / xs::kRadPerCount);
+    if (!start_angles_.isZero()) {
+      for (int i = 0; i < 2; ++i) dxl->set_position(ids[static_cast<size_t>(i)], xs::kCenterCount + start_angles_[i] / xs::kRadPerCount);
+    }
+    dxl->set_backlash(backlash / xs::kRadPerCount);
   }
   // The pan and tilt IDs of the unit's URI (ids=P,T; 1,2 by default, hw/pan_tilt_uri.hpp).
   [[nodiscard]] std::array<std::uint8_t, 2> pan_tilt_ids() const {

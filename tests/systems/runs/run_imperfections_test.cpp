@@ -76,8 +76,7 @@ TEST(RunImperfections, WhatTheRunCannotModelIsRefusedNamingTheKeyAndWhy) {
       {"    pan_tilt_readout: {resolution: 8.976e-4}\n", "world.imperfections.pan_tilt_readout.resolution: is not modelled by `saccade run`: the controller reads and commands the unit through its real driver"},
       {"    pan_tilt_readout: {delay: 0.01}\n", "world.imperfections.pan_tilt_readout.delay: is not modelled by `saccade run`"},
       {"    command_link: {jitter: 0.01}\n", "world.imperfections.command_link.jitter: is not modelled by `saccade run`"},
-      {"    drive: {backlash: 8.976e-4}\n", "world.imperfections.drive.backlash: is not modelled by `saccade run`: the device simulators' motion models (hw/devsim) have no play or dead band"},
-      {"    drive: {dead_band: 4.488e-4}\n", "world.imperfections.drive.dead_band: is not modelled by `saccade run`"},
+      {"    drive: {dead_band: 4.488e-4}\n", "world.imperfections.drive.dead_band: is not modelled by `saccade run`: the command reaches the unit through its real driver, whose protocol sets the dead band"},
   };
   int i = 0;
   for (const auto& [section, message] : cases) {
@@ -85,17 +84,20 @@ TEST(RunImperfections, WhatTheRunCannotModelIsRefusedNamingTheKeyAndWhy) {
     const std::string e = refusal(run);
     EXPECT_NE(e.find("pendulum.yaml: " + std::string(message)), std::string::npos) << e;
   }
-  // What the run models passes (the camera side; the partner link is the controller's).
+  // What the run models passes (the camera side; the partner link is the controller's; the
+  // drive's play, on the simulated PTUs: tests/hw/devsim/ptu_backlash_test.cpp).
   EXPECT_EQ(refusal(oike_run(dir / "camera", "    camera_timing: {exposure_jitter: 3.18e-5, frame_latency: 0.0333333333333333333}\n"
-                                             "    optics: {psf_sigma: 3.0e-6}\n    partner_link: {delay: 0.03}\n")),
+                                             "    optics: {psf_sigma: 3.0e-6}\n    partner_link: {delay: 0.03}\n"
+                                             "    drive: {backlash: 8.976e-4}\n")),
             "");
   std::filesystem::remove_all(dir);
 }
 
 // Zhao et al.'s world renders the light and the optics (zhao2011::scene_renderer and
-// world_camera_render_settings, which the run's sim: cameras use too), so its run accepts them;
+// world_camera_render_settings, which the run's sim: cameras use too) and its simulated servos
+// carry the drive's play, so its run accepts them;
 // the cameras' fixed exposure refuses auto exposure in the system's own reader.
-TEST(RunImperfections, ZhaoRunAcceptsTheLightAndOpticsItsWorldRendersAndRefusesAutoExposure) {
+TEST(RunImperfections, ZhaoRunAcceptsTheLightOpticsAndPlayItsWorldHasAndRefusesAutoExposure) {
   const auto dir = testing::scratch_dir("run_imperfections_zhao");
   std::string scene = testing::read_text(kSrc + "/configs/zhao2011/rotation.yaml");
   scene = std::regex_replace(scene, std::regex("file: camera_head\\.yaml"), "file: " + kSrc + "/configs/zhao2011/camera_head.yaml");
@@ -104,6 +106,13 @@ TEST(RunImperfections, ZhaoRunAcceptsTheLightAndOpticsItsWorldRendersAndRefusesA
   std::ofstream(dir / "run.yaml") << run;
   std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    optics: {psf_sigma: 3.0e-6}\n";
   EXPECT_EQ(refusal(dir / "run.yaml"), "");
+  // The DYNAMIXEL servos' play (tests/hw/devsim/drive_backlash_test.cpp); the dead band of the
+  // PWM stage is not in their position loop.
+  std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    drive: {backlash: 4.363323129985824e-3}\n";
+  EXPECT_EQ(refusal(dir / "run.yaml"), "");
+  std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    drive: {dead_band: 6.8e-3}\n";
+  EXPECT_NE(refusal(dir / "run.yaml").find("rotation.yaml: world.imperfections.drive.dead_band: is not modelled by `saccade run`"),
+            std::string::npos);
   std::ofstream(dir / "rotation.yaml") << scene + "world:\n  imperfections:\n    auto_exposure: {time_constant: 0.1}\n";
   const std::string e = refusal(dir / "run.yaml");
   EXPECT_NE(e.find("rotation.yaml: world.imperfections.auto_exposure"), std::string::npos) << e;
