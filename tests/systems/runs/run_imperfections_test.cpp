@@ -5,11 +5,15 @@
 // a hand calculation is tested on the sim: camera itself (SimFrameSource.FrameLatency...).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "model/config/yaml_config.hpp"
 #include "systems/runs/loop_run.hpp"
@@ -90,6 +94,49 @@ TEST(RunImperfections, WhatTheRunCannotModelIsRefusedNamingTheKeyAndWhy) {
                                              "    optics: {psf_sigma: 3.0e-6}\n    partner_link: {delay: 0.03}\n"
                                              "    drive: {backlash: 8.976e-4}\n")),
             "");
+  std::filesystem::remove_all(dir);
+}
+
+// The column `name` of a log.csv.
+std::vector<double> log_column(const std::string& csv, const std::string& name) {
+  std::istringstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  int index = -1, i = 0;
+  for (std::istringstream h(line); std::getline(h, cell, ','); ++i) {
+    if (cell == name) index = i;
+  }
+  EXPECT_GE(index, 0) << name;
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    for (i = 0; std::getline(r, cell, ','); ++i) {
+      if (i == index) out.push_back(std::stod(cell));
+    }
+  }
+  return out;
+}
+
+// The world's drive play reaches the simulated PTUs (PtuSimulator::set_backlash; its play
+// against hand values: tests/hw/devsim/drive_backlash_test.cpp): the first frame, before either
+// unit has moved, is the same (each motor starts centred in its gap, so the camera looks where
+// the unit does); once the units pursue the doll the cameras trail their motors and the true
+// image of the doll differs.
+TEST(RunImperfections, TheWorldsPlayReachesTheSimulatedUnits) {
+  const auto dir = testing::scratch_dir("run_imperfections_play");
+  const auto none = oike_run(dir / "none", ""), play = oike_run(dir / "play", "    drive: {backlash: 0.02}\n");
+  load_loop_run(none.string(), hw::RunClock::kLockstep)->run(dir / "none", 0.4);
+  load_loop_run(play.string(), hw::RunClock::kLockstep)->run(dir / "play", 0.4);
+  const std::string a = testing::read_text(dir / "none" / "log.csv"), b = testing::read_text(dir / "play" / "log.csv");
+  const auto ua = log_column(a, "truth_left_u"), ub = log_column(b, "truth_left_u");
+  ASSERT_EQ(ua.size(), ub.size());
+  ASSERT_GE(ua.size(), 10u);
+  EXPECT_EQ(ua[0], ub[0]);
+  double largest = 0.0;
+  for (std::size_t k = 0; k < ua.size(); ++k) largest = std::max(largest, std::abs(ua[k] - ub[k]));
+  // Half the play, 0.01 rad, is 16 px at the 12 mm lens on 7.4 um pixels: a camera that trails
+  // its unit by part of it moves the doll's true image by pixels.
+  EXPECT_GT(largest, 1.0);
   std::filesystem::remove_all(dir);
 }
 
