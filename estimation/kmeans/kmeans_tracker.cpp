@@ -1,4 +1,5 @@
-// K-means tracker step and initialisation. The per-pixel loop works in a pre-scaled float feature
+// K-means tracker step and initialisation (the classification kernel of eq. 3-4 is in
+// kmeans_classify.cpp). The per-pixel loop works in a pre-scaled float feature
 // space (so eq. 3-4 become plain squared distances), with positions relative to the search
 // ellipse's centre to keep float precision; all buffers are fixed-size arrays on the stack.
 #include "estimation/kmeans/kmeans_tracker.hpp"
@@ -14,6 +15,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "estimation/kmeans/kmeans_classify.hpp"
 #include "estimation/kmeans/search_ellipse.hpp"
 #include "estimation/kmeans/yuv.hpp"
 
@@ -61,127 +63,6 @@ bool frame_ok(const cv::Mat& frame) {
 }
 
 }  // namespace
-
-/// Pixels per chunk of the step's per-pixel loop.
-inline constexpr int kChunk = 128;
-/// Non-target centres tried first on every pixel of a chunk (the nearest by position).
-inline constexpr int kFirstCentres = 4;
-
-/// One set of cluster centres in the scaled feature space, structure of arrays.
-struct CentreArrays {
-  const float* y;
-  const float* u;
-  const float* v;
-  const float* px;
-  const float* py;
-};
-
-/// Scratch of classify_chunk: the pixels still undecided after the first centres.
-struct ChunkScratch {
-  alignas(32) float y[kChunk];
-  alignas(32) float u[kChunk];
-  alignas(32) float v[kChunk];
-  alignas(32) float x[kChunk];
-  alignas(32) float d_t[kChunk];
-  alignas(32) float d_n[kChunk];
-  alignas(32) int index[kChunk];
-};
-
-/// Oike et al., eq. (3)-(4) on one chunk of len pixels (scaled colour ky, ku, kv, position fx,
-/// row position fy): d_ti[i][q] the distance of pixel q to target centre i, d_t[q] their
-/// minimum, and d_n[q] the distance to the nearest non-target centre wherever d_t[q] < d_n[q]
-/// (a target pixel); elsewhere d_n[q] is some non-target distance <= d_t[q], which decides the
-/// pixel (non-target) as the true minimum would. The non-target centres are taken in `order`:
-/// its first `first` entries on every pixel, the rest only on the pixels still undecided then
-/// (compacted into scratch), so background pixels stop after the few nearest centres. Every
-/// distance is the same float expression in the same order as a plain loop over all centres,
-/// and a minimum does not depend on the order it is taken in: d_t, and d_n on target pixels,
-/// are bit-identical to the exhaustive loop's. Built for AVX2 and the baseline (no FMA: the
-/// products and sums round as in the baseline).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void classify_chunk(int len, const float* ky, const float* ku, const float* kv, const float* fx, float fy_pos,
-                    const CentreArrays& tc, int n, const CentreArrays& nc, const int* order, int m_all, int first,
-                    float* __restrict d_t, float* __restrict d_n, float (*__restrict d_ti)[kChunk],
-                    ChunkScratch& s) noexcept {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  // The distance loops run over whole vectors of 8 lanes (len rounded up; the lanes past len
-  // hold finite values, see the caller, and their results are never read), so that no centre's
-  // loop ends in a scalar remainder.
-  const int len8 = std::min((len + 7) & ~7, kChunk);
-  for (int q = 0; q < len8; ++q) {
-    d_t[q] = kInf;
-    d_n[q] = kInf;
-  }
-  for (int i = 0; i < n; ++i) {
-    const float cy = tc.y[i], cu = tc.u[i], cv = tc.v[i], cx = tc.px[i];
-    const float row_term = (tc.py[i] - fy_pos) * (tc.py[i] - fy_pos);
-    float* di = d_ti[i];
-    for (int q = 0; q < len8; ++q) {
-      const float a = cy - ky[q];
-      const float b = cu - ku[q];
-      const float c = cv - kv[q];
-      const float g = cx - fx[q];
-      di[q] = a * a + b * b + c * c + g * g + row_term;
-    }
-    for (int q = 0; q < len8; ++q) {
-      d_t[q] = di[q] < d_t[q] ? di[q] : d_t[q];
-    }
-  }
-  const int head = std::min(first, m_all);
-  for (int jj = 0; jj < head; ++jj) {
-    const int j = order[jj];
-    const float cy = nc.y[j], cu = nc.u[j], cv = nc.v[j], cx = nc.px[j];
-    const float row_term = (nc.py[j] - fy_pos) * (nc.py[j] - fy_pos);
-    for (int q = 0; q < len8; ++q) {
-      const float a = cy - ky[q];
-      const float b = cu - ku[q];
-      const float c = cv - kv[q];
-      const float g = cx - fx[q];
-      const float d = a * a + b * b + c * c + g * g + row_term;
-      d_n[q] = d < d_n[q] ? d : d_n[q];
-    }
-  }
-  if (head == m_all) {
-    return;
-  }
-  // Compact the undecided pixels (d_t < d_n so far), branch-free.
-  int k = 0;
-  for (int q = 0; q < len; ++q) {
-    s.index[k] = q;
-    s.y[k] = ky[q];
-    s.u[k] = ku[q];
-    s.v[k] = kv[q];
-    s.x[k] = fx[q];
-    s.d_n[k] = d_n[q];
-    k += d_t[q] < d_n[q] ? 1 : 0;
-  }
-  const int k_used = k;
-  for (; (k & 7) != 0; ++k) {  // pad to whole vectors with a finite pixel (results unused)
-    s.y[k] = 0.0f;
-    s.u[k] = 0.0f;
-    s.v[k] = 0.0f;
-    s.x[k] = 0.0f;
-    s.d_n[k] = 0.0f;
-  }
-  for (int jj = head; jj < m_all; ++jj) {
-    const int j = order[jj];
-    const float cy = nc.y[j], cu = nc.u[j], cv = nc.v[j], cx = nc.px[j];
-    const float row_term = (nc.py[j] - fy_pos) * (nc.py[j] - fy_pos);
-    for (int q = 0; q < k; ++q) {
-      const float a = cy - s.y[q];
-      const float b = cu - s.u[q];
-      const float c = cv - s.v[q];
-      const float g = cx - s.x[q];
-      const float d = a * a + b * b + c * c + g * g + row_term;
-      s.d_n[q] = d < s.d_n[q] ? d : s.d_n[q];
-    }
-  }
-  for (int q = 0; q < k_used; ++q) {
-    d_n[s.index[q]] = s.d_n[q];
-  }
-}
 
 /// The chunk's colours: raw[c][q] = Y, U, V of pixel q (bgr_to_yuv, unclipped floats), and the
 /// scaled feature ky, ku, kv = sqrt(w) * (Y, U, V), fx = sp * (x0 + q - cx0). The same float
@@ -302,7 +183,7 @@ void label_chunk(int len, int x0, double cx0, double dy, const float* d_t, const
 }
 
 /// order[0..first) := the `first` non-target centres nearest (scaled position) to (x, y), the
-/// others after them; m_all <= kMaxNonTargetCentres + kMaxInteriorCentres.
+/// others after them; m_all <= kMaxAllNonTargetCentres.
 void order_centres(const CentreArrays& nc, int m_all, float x, float y, int first, int* order) noexcept {
   float best_d[kFirstCentres];
   int best_j[kFirstCentres];
@@ -563,7 +444,7 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
 
   // Non-target centres on the search contour, colours from this frame.
   out.m_non_target = m;
-  internal::ScaledCentres<kMaxNonTargetCentres + kMaxInteriorCentres> nc;
+  internal::ScaledCentres<internal::kMaxAllNonTargetCentres> nc;
   const Eigen::Matrix2d l = (j_ * ellipse.covariance).llt().matrixL();
   for (int j = 0; j < m; ++j) {
     const double theta = 2.0 * std::numbers::pi * j / m;
@@ -642,7 +523,7 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   const internal::CentreArrays tc_arrays{tc.y, tc.u, tc.v, tc.px, tc.py};
   const internal::CentreArrays nc_arrays{nc.y, nc.u, nc.v, nc.px, nc.py};
   constexpr int kOrderSlots = 8;
-  int order[kOrderSlots][kMaxNonTargetCentres + kMaxInteriorCentres];
+  int order[kOrderSlots][internal::kMaxAllNonTargetCentres];
   bool order_ready[kOrderSlots] = {};
   internal::ChunkScratch scratch;
   // Zeroed once: classify_chunk reads whole vectors of 8 lanes, past len in a chunk's last one.
