@@ -1,5 +1,5 @@
-// K-means tracker step and initialisation (the classification kernel of eq. 3-4 is in
-// kmeans_classify.cpp). The per-pixel loop works in a pre-scaled float feature
+// K-means tracker step and initialisation (the per-pixel kernels are in kmeans_classify.cpp,
+// eq. 3-4, and kmeans_chunk_sums.cpp, the sums of eq. 1 and 7-10). The per-pixel loop works in a pre-scaled float feature
 // space (so eq. 3-4 become plain squared distances), with positions relative to the search
 // ellipse's centre to keep float precision; all buffers are fixed-size arrays on the stack.
 #include "estimation/kmeans/kmeans_tracker.hpp"
@@ -15,6 +15,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "estimation/kmeans/kmeans_chunk_sums.hpp"
 #include "estimation/kmeans/kmeans_classify.hpp"
 #include "estimation/kmeans/search_ellipse.hpp"
 #include "estimation/kmeans/yuv.hpp"
@@ -95,90 +96,6 @@ void convert_chunk(const std::uint8_t* px, int len, int x0, double cx0, float sy
   }
   for (int q = 0; q < len; ++q) {
     fx[q] = sp * static_cast<float>(x0 + q - cx0);
-  }
-}
-
-/// Per-pixel results of one chunk that the step's accumulation needs, computed lane by lane:
-/// label[q] = the nearest target centre i of a target pixel (d_t < d_n), else
-/// kMaxTargetCentres + its interior sector (k_sectors > 0), else -1; ratio[q] = r(u) of eq. (9),
-/// d_n / (d_n + d_t) in double (meaningful on target pixels only). Every value is the same IEEE
-/// expression the scalar accumulation loop evaluated before (the sector's diamond angle with one
-/// division in place of the branch's: base + num / s equals dy / s, 1 - dx / s, 2 - dy / s and
-/// 3 + dx / s bit for bit, since -(a / s) = (-a) / s and x - y = x + (-y) exactly), so the
-/// labels and ratios, and with them the step's sums, are unchanged; without the branches and
-/// with the divisions in vector lanes the loop vectorises. No FMA in either build.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void label_chunk(int len, int x0, double cx0, double dy, const float* d_t, const float* d_n,
-                 const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit,
-                 int* __restrict label, double* __restrict ratio) noexcept {
-  // Nearest target centre, centre by centre (the loops over q vectorise); ties keep the lower i.
-  alignas(32) float best[kChunk];
-  alignas(32) int cluster[kChunk];
-  for (int q = 0; q < len; ++q) {
-    best[q] = d_ti[0][q];
-    cluster[q] = 0;
-  }
-  for (int i = 1; i < n; ++i) {
-    for (int q = 0; q < len; ++q) {
-      const bool nearer = d_ti[i][q] < best[q];
-      best[q] = nearer ? d_ti[i][q] : best[q];
-      cluster[q] = nearer ? i : cluster[q];
-    }
-  }
-  alignas(32) int sector[kChunk];
-  if (k_sectors > 0) {
-    const double ady = std::abs(dy);
-    const bool below = dy >= 0.0;
-    alignas(32) double angle[kChunk];
-    // The diamond angle of (dx, dy): a monotone, atan2-free angle in [0, 4), one unit per
-    // quadrant, counter-clockwise from +x in (x right, y down) pixel axes, s = |dx| + |dy|:
-    // dy / s (dy >= 0, dx >= 0), 1 - dx / s (dy >= 0, dx < 0), 2 - dy / s (dy < 0, dx < 0),
-    // 3 + dx / s (dy < 0, dx >= 0), and 0 at s = 0. Written as quadrant base + numerator / s
-    // (exact: -(a / s) = (-a) / s and x - y = x + (-y)). dx = (x0 + q) - cx0 does not decrease
-    // with q, so the chunk splits at q0 into a left (dx < 0) and a right part, each one loop
-    // without branches (they vectorise).
-    const auto dx_at = [x0, cx0](int q) { return x0 + q - cx0; };
-    int q0 = std::clamp(static_cast<int>(std::ceil(cx0)) - x0, 0, len);  // then exact, by dx_at
-    while (q0 > 0 && dx_at(q0 - 1) >= 0.0) {
-      --q0;
-    }
-    while (q0 < len && dx_at(q0) < 0.0) {
-      ++q0;
-    }
-    const auto fill = [&](int begin, int end, double base, auto numerator) {
-      for (int q = begin; q < end; ++q) {
-        const double dx = dx_at(q);
-        angle[q] = base + numerator(dx) / (std::abs(dx) + ady);
-      }
-    };
-    if (below) {
-      fill(0, q0, 1.0, [](double dx) { return -dx; });
-      fill(q0, len, 0.0, [dy](double) { return dy; });
-    } else {
-      fill(0, q0, 2.0, [dy](double) { return -dy; });
-      fill(q0, len, 3.0, [](double dx) { return dx; });
-    }
-    if (ady == 0.0 && q0 < len && dx_at(q0) == 0.0) {
-      angle[q0] = 0.0;  // s = 0: the ellipse centre itself
-    }
-    for (int q = 0; q < len; ++q) {
-      const int k = static_cast<int>(angle[q] * sector_per_unit);
-      sector[q] = k < k_sectors - 1 ? k : k_sectors - 1;
-    }
-  }
-  if (k_sectors > 0) {
-    for (int q = 0; q < len; ++q) {
-      label[q] = d_t[q] < d_n[q] ? cluster[q] : kMaxTargetCentres + sector[q];
-    }
-  } else {
-    for (int q = 0; q < len; ++q) {
-      label[q] = d_t[q] < d_n[q] ? cluster[q] : -1;
-    }
-  }
-  for (int q = 0; q < len; ++q) {
-    ratio[q] = static_cast<double>(d_n[q]) / (static_cast<double>(d_n[q]) + d_t[q]);
   }
 }
 
@@ -475,46 +392,15 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
     tc.py[i] = sc.sp * static_cast<float>(f[4] - cy0);
   }
 
-  // Accumulators: target-pixel moments relative to the old centre, per-cluster feature sums.
+  // Accumulators: target-pixel moments relative to the old centre, per-label feature sums
+  // (target cluster i, or kMaxTargetCentres + interior sector k: see kmeans_chunk_sums.hpp).
   int e = 0;
   int c_pixels = 0;
-  double r_sum = 0.0;
-  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
-  std::array<int, kMaxTargetCentres> cluster_count{};
-  std::array<Eigen::Matrix<double, 5, 1>, kMaxTargetCentres> cluster_sum{};
-  for (auto& c : cluster_sum) {
-    c.setZero();
-  }
-  // Interior extension: non-target pixel count and feature sums per sector.
+  double sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0;
+  internal::StepSums sums;
+  // Interior extension: non-target pixels are summed per sector.
   const int k_sectors = params_.interior_sectors;
   const double sector_per_unit = k_sectors / 4.0;  // diamond angle spans [0, 4)
-  std::array<int, kMaxInteriorCentres> sector_count{};
-  std::array<Eigen::Matrix<double, 5, 1>, kMaxInteriorCentres> sector_sum{};
-  for (auto& c : sector_sum) {
-    c.setZero();
-  }
-
-  struct Run {
-    int label = -1;
-    int count = 0;
-    double sum[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
-  } run;
-  const auto flush = [&] {
-    if (run.label >= kMaxTargetCentres) {
-      const auto k = static_cast<std::size_t>(run.label - kMaxTargetCentres);
-      sector_count[k] += run.count;
-      for (int c = 0; c < 5; ++c) {
-        sector_sum[k][c] += run.sum[c];
-      }
-    } else if (run.label >= 0) {
-      const auto i = static_cast<std::size_t>(run.label);
-      cluster_count[i] += run.count;
-      for (int c = 0; c < 5; ++c) {
-        cluster_sum[i][c] += run.sum[c];
-      }
-    }
-    run = Run{};
-  };
   const EllipseRaster raster(ellipse, j_, frame.cols, frame.rows);
   // Pixels are processed in chunks of one row's span, structure-of-arrays, with the centre loop
   // outside and the pixel loop inside: the inner loops are element-wise (no reduction) and
@@ -535,8 +421,6 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   alignas(32) float d_t[kChunk];
   alignas(32) float d_n[kChunk];
   alignas(32) float d_ti[kMaxTargetCentres][kChunk];  // distance to each target centre
-  alignas(32) int label[kChunk];
-  alignas(32) double ratio[kChunk];
   for (int y = raster.row_begin(); y <= raster.row_end(); ++y) {
     int xb = 0;
     int xe = -1;
@@ -559,8 +443,7 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
     const float fy_pos = sc.sp * static_cast<float>(y - cy0);
     const double dy = y - cy0;
     // Per-row partial sums keep the double accumulation cheap and accurate.
-    int row_e = 0;
-    double row_sx = 0.0, row_sxx = 0.0;
+    internal::RowMoments row_m;
     for (int x0 = xb; x0 <= xe; x0 += kChunk) {
       const int len = std::min(kChunk, xe - x0 + 1);
       const std::uint8_t* px = row + 3 * x0;
@@ -575,39 +458,16 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
       }
       internal::classify_chunk(len, ky, ku, kv, fx, fy_pos, tc_arrays, n, nc_arrays, order[slot], m_all,
                                internal::kFirstCentres, d_t, d_n, d_ti, scratch);
-      // Per-pixel sums, accumulated over runs of pixels with the same label (target cluster i,
-      // or kMaxTargetCentres + interior sector k) in registers and added to the label's sums
-      // when the label changes: labels are piecewise constant along a row.
-      internal::label_chunk(len, x0, cx0, dy, d_t, d_n, d_ti, n, k_sectors, sector_per_unit, label, ratio);
-      for (int q = 0; q < len; ++q) {
-        const double dx = x0 + q - cx0;
-        if (label[q] >= 0 && label[q] < kMaxTargetCentres) {
-          // Target pixel: r(u) = d_N / (d_N + d_T), eq. (9).
-          r_sum += ratio[q];
-          ++row_e;
-          row_sx += dx;
-          row_sxx += dx * dx;
-          sxy += dx * dy;
-        }
-        if (label[q] != run.label) {
-          flush();
-          run.label = label[q];
-        }
-        ++run.count;
-        run.sum[0] += raw[0][q];
-        run.sum[1] += raw[1][q];
-        run.sum[2] += raw[2][q];
-        run.sum[3] += dx;
-        run.sum[4] += dy;
-      }
+      // Labels, r(u) of eq. (9), target moments and per-label sums (see accumulate_chunk).
+      internal::accumulate_chunk(len, x0, cx0, dy, d_t, d_n, d_ti, n, k_sectors, sector_per_unit, raw, row_m, sums);
     }
-    flush();
+    sums.end_row();
     c_pixels += xe - xb + 1;
-    e += row_e;
-    sx += row_sx;
-    sxx += row_sxx;
-    sy += row_e * dy;
-    syy += row_e * dy * dy;
+    e += row_m.e;
+    sx += row_m.sx;
+    sxx += row_m.sxx;
+    sy += row_m.e * dy;
+    syy += row_m.e * dy * dy;
   }
 
   out.target_pixels = e;
@@ -615,9 +475,10 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   if (k_sectors > 0) {
     out.m_interior = 0;
     for (int k = 0; k < k_sectors; ++k) {
-      const int cnt = sector_count[static_cast<std::size_t>(k)];
+      const auto l = static_cast<std::size_t>(kMaxTargetCentres + k);
+      const int cnt = sums.count[l];
       if (cnt >= params_.interior_min_pixels) {
-        Feature f = sector_sum[static_cast<std::size_t>(k)] / cnt;
+        Feature f = Eigen::Map<const Eigen::Matrix<double, 5, 1>>(sums.sum[l].data()) / cnt;
         f[3] += cx0;
         f[4] += cy0;
         out.interior[static_cast<std::size_t>(out.m_interior++)] = f;
@@ -630,14 +491,14 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
     return result;
   }
   // Oike et al., eq. (10): R = (1/e) sum over the C ellipse pixels of r(u).
-  out.reliability = r_sum / e;
+  out.reliability = sums.r_sum / e;
   // Oike et al., eq. (8) and (7).
   const double mx = sx / e;
   const double my = sy / e;
   Eigen::Matrix2d cov;
   cov(0, 0) = sxx / e - mx * mx;
   cov(1, 1) = syy / e - my * my;
-  cov(0, 1) = cov(1, 0) = sxy / e - mx * my;
+  cov(0, 1) = cov(1, 0) = sums.sxy / e - mx * my;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   const double min_var = params_.min_semi_axis_px * params_.min_semi_axis_px / j_;
   const Eigen::Vector2d lambda = eig.eigenvalues().cwiseMax(min_var);
@@ -645,9 +506,10 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   out.ellipse.centre = Eigen::Vector2d(cx0 + mx, cy0 + my);
   // K-means step on the target centres.
   for (int i = 0; i < n; ++i) {
-    const int cnt = cluster_count[static_cast<std::size_t>(i)];
+    const auto l = static_cast<std::size_t>(i);
+    const int cnt = sums.count[l];
     if (cnt > 0) {
-      Feature f = cluster_sum[static_cast<std::size_t>(i)] / cnt;
+      Feature f = Eigen::Map<const Eigen::Matrix<double, 5, 1>>(sums.sum[l].data()) / cnt;
       f[3] += cx0;
       f[4] += cy0;
       out.target[static_cast<std::size_t>(i)] = f;
