@@ -27,7 +27,9 @@ namespace {
 /// Per-pixel labels and ratios of one chunk, computed lane by lane: label[q] = the nearest target
 /// centre i of a target pixel (d_t < d_n), else kMaxTargetCentres + its interior sector
 /// (k_sectors > 0), else -1; ratio[q] = r(u) of eq. (9), d_n / (d_n + d_t) in double (meaningful
-/// on target pixels only). The sector's diamond angle is written with one division in place of a
+/// on target pixels only); a non-target pixel with d_n > feed_ratio * d_t (not a clear one) is
+/// in no sector.
+/// The sector's diamond angle is written with one division in place of a
 /// branch per quadrant: base + num / s equals dy / s, 1 - dx / s, 2 - dy / s and 3 + dx / s bit
 /// for bit, since -(a / s) = (-a) / s and x - y = x + (-y) exactly; without the branches and with
 /// the divisions in vector lanes the loops vectorise. No FMA in either build.
@@ -35,7 +37,7 @@ namespace {
 __attribute__((target_clones("avx2", "default")))
 #endif
 void label_chunk(int len, int x0, double cx0, double dy, const float* d_t, const float* d_n,
-                 const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit,
+                 const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit, float feed_ratio,
                  int* __restrict label, double* __restrict ratio) noexcept {
   // Nearest target centre, centre by centre (the loops over q vectorise); ties keep the lower i.
   alignas(32) float best[kChunk];
@@ -93,7 +95,8 @@ void label_chunk(int len, int x0, double cx0, double dy, const float* d_t, const
   }
   if (k_sectors > 0) {
     for (int q = 0; q < len; ++q) {
-      label[q] = d_t[q] < d_n[q] ? cluster[q] : kMaxTargetCentres + sector[q];
+      const bool feeds = d_n[q] <= feed_ratio * d_t[q];
+      label[q] = d_t[q] < d_n[q] ? cluster[q] : (feeds ? kMaxTargetCentres + sector[q] : -1);
     }
   } else {
     for (int q = 0; q < len; ++q) {
@@ -108,11 +111,12 @@ void label_chunk(int len, int x0, double cx0, double dy, const float* d_t, const
 }  // namespace
 
 void accumulate_chunk_portable(int len, int x0, double cx0, double dy, const float* d_t, const float* d_n,
-                               const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit,
+                               const float (*d_ti)[kChunk], int n, const SectorSpec& sectors,
                                const float (*raw)[kChunk], RowMoments& row, StepSums& sums) noexcept {
   alignas(32) int label[kChunk];
   alignas(32) double ratio[kChunk];
-  label_chunk(len, x0, cx0, dy, d_t, d_n, d_ti, n, k_sectors, sector_per_unit, label, ratio);
+  label_chunk(len, x0, cx0, dy, d_t, d_n, d_ti, n, sectors.k_sectors, sectors.sector_per_unit, sectors.feed_ratio,
+              label, ratio);
   // Accumulated over runs of pixels with the same label in registers and added to the label's
   // sums when the label changes: labels are piecewise constant along a row.
   StepSums::Run& run = sums.run;
@@ -210,15 +214,17 @@ struct VectorRun {
 /// whole vectors of one label in vector registers; a vector with more than one label is added
 /// pixel by pixel.
 SACCADE_KMEANS_AVX2 void accumulate_chunk_avx2(int len, int x0, double cx0, double dy, const float* d_t,
-                                               const float* d_n, const float (*d_ti)[kChunk], int n, int k_sectors,
-                                               double sector_per_unit, const float (*raw)[kChunk], RowMoments& row,
+                                               const float* d_n, const float (*d_ti)[kChunk], int n,
+                                               const SectorSpec& sectors, const float (*raw)[kChunk], RowMoments& row,
                                                StepSums& sums) noexcept {
+  const int k_sectors = sectors.k_sectors;
   sums.end_row();  // a run left open by the portable implementation (none in practice)
   const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
   const __m128i lane4 = _mm_setr_epi32(0, 1, 2, 3);
   const __m256d cx = _mm256_set1_pd(cx0);
   const __m256d dyv = _mm256_set1_pd(dy);
-  const __m256d spu = _mm256_set1_pd(sector_per_unit);
+  const __m256d spu = _mm256_set1_pd(sectors.sector_per_unit);
+  const __m256 feed_ratio = _mm256_set1_ps(sectors.feed_ratio);
   const __m256i last_sector = _mm256_set1_epi32(k_sectors - 1);
   const __m256i sector_label0 = _mm256_set1_epi32(kMaxTargetCentres);
   __m256d r_sum = _mm256_setzero_pd(), sx = r_sum, sxx = r_sum, sxy = r_sum;
@@ -269,6 +275,9 @@ SACCADE_KMEANS_AVX2 void accumulate_chunk_avx2(int len, int x0, double cx0, doub
       const __m256i sector = _mm256_min_epi32(
           _mm256_set_m128i(sectors4(dx_hi, dy, spu), sectors4(dx_lo, dy, spu)), last_sector);
       non_target_label = _mm256_add_epi32(sector, sector_label0);
+      // Not a clear non-target pixel (d_n > feed_ratio * d_t): no sector (label -1).
+      const __m256i unclear = _mm256_castps_si256(_mm256_cmp_ps(dn, _mm256_mul_ps(feed_ratio, dt), _CMP_GT_OQ));
+      non_target_label = _mm256_or_si256(non_target_label, unclear);
     }
     const __m256i labels = _mm256_blendv_epi8(non_target_label, cluster, _mm256_castps_si256(target));
     const int first_label = _mm256_cvtsi256_si32(labels);
@@ -321,15 +330,15 @@ bool accumulate_chunk_uses_avx2() noexcept {
 }
 
 void accumulate_chunk(int len, int x0, double cx0, double dy, const float* d_t, const float* d_n,
-                      const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit,
-                      const float (*raw)[kChunk], RowMoments& row, StepSums& sums) noexcept {
+                      const float (*d_ti)[kChunk], int n, const SectorSpec& sectors, const float (*raw)[kChunk],
+                      RowMoments& row, StepSums& sums) noexcept {
 #if defined(SACCADE_KMEANS_HAVE_AVX2_SUMS)
   if (accumulate_chunk_uses_avx2()) {
-    accumulate_chunk_avx2(len, x0, cx0, dy, d_t, d_n, d_ti, n, k_sectors, sector_per_unit, raw, row, sums);
+    accumulate_chunk_avx2(len, x0, cx0, dy, d_t, d_n, d_ti, n, sectors, raw, row, sums);
     return;
   }
 #endif
-  accumulate_chunk_portable(len, x0, cx0, dy, d_t, d_n, d_ti, n, k_sectors, sector_per_unit, raw, row, sums);
+  accumulate_chunk_portable(len, x0, cx0, dy, d_t, d_n, d_ti, n, sectors, raw, row, sums);
 }
 
 }  // namespace saccade::estimation::kmeans::internal

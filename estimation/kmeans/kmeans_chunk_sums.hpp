@@ -41,17 +41,26 @@ struct RowMoments {
   double sxx = 0.0;  ///< sum of dx^2
 };
 
+/// The interior sectors of a chunk: k_sectors of them (0: none), sector_per_unit = k_sectors / 4.
+/// A non-target pixel feeds its sector only if it is a clear one, d_n <= feed_ratio * d_t
+/// (KMeansTrackerParams::interior_min_reliability; 1: every non-target pixel).
+struct SectorSpec {
+  int k_sectors = 0;
+  double sector_per_unit = 0.0;
+  float feed_ratio = 1.0f;
+};
+
 /// Accumulates chunk [x0, x0 + len) of the row at dy = y - cy0 (dx = (x0 + q) - cx0): pixel q is
 /// a target pixel iff d_t[q] < d_n[q]; its label is then the nearest target centre (the lowest i
-/// of the least d_ti[i][q]), else kMaxTargetCentres + its diamond-angle sector (k_sectors > 0,
-/// sector_per_unit = k_sectors / 4) or none. raw[c][q]: Y, U, V of pixel q.
+/// of the least d_ti[i][q]), else kMaxTargetCentres + its diamond-angle sector (sectors.k_sectors
+/// > 0, and d_n[q] <= feed_ratio * d_t[q]) or none. raw[c][q]: Y, U, V of pixel q.
 void accumulate_chunk(int len, int x0, double cx0, double dy, const float* d_t, const float* d_n,
-                      const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit,
-                      const float (*raw)[kChunk], RowMoments& row, StepSums& sums) noexcept;
+                      const float (*d_ti)[kChunk], int n, const SectorSpec& sectors, const float (*raw)[kChunk],
+                      RowMoments& row, StepSums& sums) noexcept;
 
 /// The portable implementation of accumulate_chunk.
 void accumulate_chunk_portable(int len, int x0, double cx0, double dy, const float* d_t, const float* d_n,
-                               const float (*d_ti)[kChunk], int n, int k_sectors, double sector_per_unit,
+                               const float (*d_ti)[kChunk], int n, const SectorSpec& sectors,
                                const float (*raw)[kChunk], RowMoments& row, StepSums& sums) noexcept;
 
 /// Whether accumulate_chunk runs its AVX2 implementation on this CPU.

@@ -17,7 +17,7 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void classify_chunk_portable(int len, const float* ky, const float* ku, const float* kv, const float* fx,
                              float fy_pos, const CentreArrays& tc, int n, const CentreArrays& nc, const int* order,
-                             int m_all, int first, float* __restrict d_t, float* __restrict d_n,
+                             int m_all, int first, float decided, float* __restrict d_t, float* __restrict d_n,
                              float (*__restrict d_ti)[kChunk], ChunkScratch& s) noexcept {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   // The distance loops run over whole vectors of 8 lanes (len rounded up; the lanes past len
@@ -60,7 +60,7 @@ void classify_chunk_portable(int len, const float* ky, const float* ku, const fl
   if (head == m_all) {
     return;
   }
-  // Compact the undecided pixels (d_t < d_n so far), branch-free.
+  // Compact the undecided pixels (decided * d_t < d_n so far), branch-free.
   int k = 0;
   for (int q = 0; q < len; ++q) {
     s.index[k] = q;
@@ -69,7 +69,7 @@ void classify_chunk_portable(int len, const float* ky, const float* ku, const fl
     s.v[k] = kv[q];
     s.x[k] = fx[q];
     s.d_n[k] = d_n[q];
-    k += d_t[q] < d_n[q] ? 1 : 0;
+    k += decided * d_t[q] < d_n[q] ? 1 : 0;
   }
   const int k_used = k;
   for (; (k & 7) != 0; ++k) {  // pad to whole vectors with a finite pixel (results unused)
@@ -152,7 +152,7 @@ constexpr float kBoundFactor = 1.0f - 1e-5f;
 /// over all of them on every undecided pixel, so the results are those of the portable loop.
 SACCADE_KMEANS_AVX2 void classify_chunk_avx2(int len, const float* ky, const float* ku, const float* kv,
                                              const float* fx, float fy_pos, const CentreArrays& tc, int n,
-                                             const CentreArrays& nc, const int* order, int m_all, int first,
+                                             const CentreArrays& nc, const int* order, int m_all, int first, float decided,
                                              float* d_t, float* d_n, float (*d_ti)[kChunk]) noexcept {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int head = std::min(first, m_all);
@@ -194,7 +194,8 @@ SACCADE_KMEANS_AVX2 void classify_chunk_avx2(int len, const float* ky, const flo
     }
     if (head < m_all) {
       const __m256 in_chunk = _mm256_cmp_ps(lane, _mm256_set1_ps(static_cast<float>(len - q)), _CMP_LT_OQ);
-      const __m256 undecided = _mm256_and_ps(_mm256_cmp_ps(dt, dn, _CMP_LT_OQ), in_chunk);
+      const __m256 undecided =
+          _mm256_and_ps(_mm256_cmp_ps(_mm256_mul_ps(_mm256_set1_ps(decided), dt), dn, _CMP_LT_OQ), in_chunk);
       if (_mm256_movemask_ps(undecided) != 0) {
         const __m256 lo_y = _mm256_set1_ps(horizontal_min(_mm256_blendv_ps(inf, y, undecided)));
         const __m256 hi_y = _mm256_set1_ps(horizontal_max(_mm256_blendv_ps(neg_inf, y, undecided)));
@@ -243,15 +244,16 @@ bool classify_chunk_uses_avx2() noexcept {
 }
 
 void classify_chunk(int len, const float* ky, const float* ku, const float* kv, const float* fx, float fy_pos,
-                    const CentreArrays& tc, int n, const CentreArrays& nc, const int* order, int m_all, int first,
+                    const CentreArrays& tc, int n, const CentreArrays& nc, const int* order, int m_all, int first, float decided,
                     float* d_t, float* d_n, float (*d_ti)[kChunk], ChunkScratch& scratch) noexcept {
 #if defined(SACCADE_KMEANS_HAVE_AVX2_KERNEL)
   if (classify_chunk_uses_avx2()) {
-    classify_chunk_avx2(len, ky, ku, kv, fx, fy_pos, tc, n, nc, order, m_all, first, d_t, d_n, d_ti);
+    classify_chunk_avx2(len, ky, ku, kv, fx, fy_pos, tc, n, nc, order, m_all, first, decided, d_t, d_n, d_ti);
     return;
   }
 #endif
-  classify_chunk_portable(len, ky, ku, kv, fx, fy_pos, tc, n, nc, order, m_all, first, d_t, d_n, d_ti, scratch);
+  classify_chunk_portable(len, ky, ku, kv, fx, fy_pos, tc, n, nc, order, m_all, first, decided, d_t, d_n, d_ti,
+                          scratch);
 }
 
 }  // namespace saccade::estimation::kmeans::internal

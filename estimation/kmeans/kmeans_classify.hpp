@@ -43,23 +43,24 @@ struct ChunkScratch {
 /// row position fy_pos; the arrays hold finite values up to len rounded up to 8, the lanes past
 /// len are never read back): d_ti[i][q] the distance of pixel q to target centre i (eq. 3's
 /// terms), d_t[q] their minimum, and d_n[q] the distance to the nearest of the m_all non-target
-/// centres (eq. 4) wherever d_t[q] < d_n[q] (a target pixel); elsewhere d_n[q] is some
-/// non-target distance <= d_t[q], which decides the pixel (non-target) as the true minimum
-/// would. `order` lists the non-target centres, its first `first` entries (the nearest by
+/// centres (eq. 4) wherever decided * d_t[q] < d_n[q] (with decided <= 1: every target pixel,
+/// and the non-target pixels that are not clearly so); elsewhere d_n[q] is some non-target
+/// distance <= decided * d_t[q], which decides the pixel (a clear non-target pixel) as the true
+/// minimum would. decided = 1 is the plain classification of eq. (3)-(4). `order` lists the non-target centres, its first `first` entries (the nearest by
 /// position) tried on every pixel. Every distance is the float expression
 ///   ((((dY^2 + dU^2) + dV^2) + dx^2) + dy^2)
 /// of the scaled differences, without FMA, and a minimum does not depend on the order it is
-/// taken in: d_t, d_ti, and d_n on target pixels are bit-identical to the exhaustive loop's over
+/// taken in: d_t, d_ti, and d_n where it is exact, are bit-identical to the exhaustive loop's over
 /// all centres, whichever implementation runs (classify_chunk_portable or the AVX2 one).
 void classify_chunk(int len, const float* ky, const float* ku, const float* kv, const float* fx, float fy_pos,
-                    const CentreArrays& tc, int n, const CentreArrays& nc, const int* order, int m_all, int first,
+                    const CentreArrays& tc, int n, const CentreArrays& nc, const int* order, int m_all, int first, float decided,
                     float* d_t, float* d_n, float (*d_ti)[kChunk], ChunkScratch& scratch) noexcept;
 
 /// The portable implementation of classify_chunk: after the first centres, the pixels still
 /// undecided are compacted into scratch and only they meet the other centres.
 void classify_chunk_portable(int len, const float* ky, const float* ku, const float* kv, const float* fx,
                              float fy_pos, const CentreArrays& tc, int n, const CentreArrays& nc, const int* order,
-                             int m_all, int first, float* d_t, float* d_n, float (*d_ti)[kChunk],
+                             int m_all, int first, float decided, float* d_t, float* d_n, float (*d_ti)[kChunk],
                              ChunkScratch& scratch) noexcept;
 
 /// Whether classify_chunk runs its AVX2 implementation on this CPU.

@@ -157,6 +157,9 @@ KMeansTracker::KMeansTracker(const KMeansTrackerParams& params) : params_(params
     throw std::invalid_argument("KMeansTrackerParams.interior_sectors must be in 0.." +
                                 std::to_string(kMaxInteriorCentres));
   }
+  if (!(params.interior_min_reliability >= 0.5 && params.interior_min_reliability < 1.0)) {
+    throw std::invalid_argument("KMeansTrackerParams.interior_min_reliability must be in [0.5, 1)");
+  }
   if (params.interior_min_pixels < 1) {
     throw std::invalid_argument("KMeansTrackerParams.interior_min_pixels must be >= 1");
   }
@@ -398,9 +401,11 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   int c_pixels = 0;
   double sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0;
   internal::StepSums sums;
-  // Interior extension: non-target pixels are summed per sector.
-  const int k_sectors = params_.interior_sectors;
-  const double sector_per_unit = k_sectors / 4.0;  // diamond angle spans [0, 4)
+  // Interior extension: the clear non-target pixels, d_T / (d_N + d_T) >= c, i.e.
+  // d_N <= (1 - c) / c d_T, are summed per sector (diamond angle in [0, 4)).
+  const double c_min = params_.interior_min_reliability;
+  const internal::SectorSpec sectors{params_.interior_sectors, params_.interior_sectors / 4.0,
+                                     params_.interior_sectors > 0 ? static_cast<float>((1.0 - c_min) / c_min) : 1.0f};
   const EllipseRaster raster(ellipse, j_, frame.cols, frame.rows);
   // Pixels are processed in chunks of one row's span, structure-of-arrays, with the centre loop
   // outside and the pixel loop inside: the inner loops are element-wise (no reduction) and
@@ -457,9 +462,9 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
         order_ready[slot] = true;
       }
       internal::classify_chunk(len, ky, ku, kv, fx, fy_pos, tc_arrays, n, nc_arrays, order[slot], m_all,
-                               internal::kFirstCentres, d_t, d_n, d_ti, scratch);
+                               internal::kFirstCentres, sectors.feed_ratio, d_t, d_n, d_ti, scratch);
       // Labels, r(u) of eq. (9), target moments and per-label sums (see accumulate_chunk).
-      internal::accumulate_chunk(len, x0, cx0, dy, d_t, d_n, d_ti, n, k_sectors, sector_per_unit, raw, row_m, sums);
+      internal::accumulate_chunk(len, x0, cx0, dy, d_t, d_n, d_ti, n, sectors, raw, row_m, sums);
     }
     sums.end_row();
     c_pixels += xe - xb + 1;
@@ -472,9 +477,9 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
 
   out.target_pixels = e;
   out.ellipse_pixels = c_pixels;
-  if (k_sectors > 0) {
+  if (sectors.k_sectors > 0) {
     out.m_interior = 0;
-    for (int k = 0; k < k_sectors; ++k) {
+    for (int k = 0; k < sectors.k_sectors; ++k) {
       const auto l = static_cast<std::size_t>(kMaxTargetCentres + k);
       const int cnt = sums.count[l];
       if (cnt >= params_.interior_min_pixels) {

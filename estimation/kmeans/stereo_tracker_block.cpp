@@ -28,6 +28,7 @@ KMeansTrackerParams kmeans_tracker_params_from_yaml(const model::config::ConfigN
   p.max_non_target_centres = node.get_or("max_non_target_centres", p.max_non_target_centres);
   p.interior_sectors = node.get_or("interior_sectors", p.interior_sectors);
   p.interior_min_pixels = node.get_or("interior_min_pixels", p.interior_min_pixels);
+  p.interior_min_reliability = node.get_or("interior_min_reliability", p.interior_min_reliability);
   // The tracker's own checks, reported against this node.
   node.build([&] { (void)KMeansTracker(p); });
   return p;

@@ -3,7 +3,8 @@
 // d_T < d_N (eq. 3-4), labelled with its nearest target centre (lowest index on ties), r(u) =
 // d_N / (d_N + d_T) (eq. 9), otherwise it belongs to the diamond-angle sector of its offset from
 // the ellipse centre (the quadrant formulas dy/s, 1 - dx/s, 2 - dy/s, 3 + dx/s with s = |dx| +
-// |dy|, written with branches here). Both the dispatched (AVX2 where the CPU has it) and the
+// |dy|, written with branches here) if it is a clear non-target pixel (d_N <= feed_ratio d_T),
+// else in none. Both the dispatched (AVX2 where the CPU has it) and the
 // portable implementation must give the same counts and, to rounding, the same sums.
 #include <gtest/gtest.h>
 
@@ -30,8 +31,8 @@ int diamond_sector(double dx, double dy, int k_sectors) {
   return std::min(static_cast<int>(angle * (k_sectors / 4.0)), k_sectors - 1);
 }
 
-using Accumulate = void (*)(int, int, double, double, const float*, const float*, const float (*)[kChunk], int, int,
-                            double, const float (*)[kChunk], RowMoments&, StepSums&) noexcept;
+using Accumulate = void (*)(int, int, double, double, const float*, const float*, const float (*)[kChunk], int,
+                            const SectorSpec&, const float (*)[kChunk], RowMoments&, StepSums&) noexcept;
 
 void check(Accumulate accumulate, unsigned seed) {
   std::mt19937 rng(seed);
@@ -46,6 +47,8 @@ void check(Accumulate accumulate, unsigned seed) {
     // Rows through the centre (dy = 0, with a pixel at dx = 0 on some trials) and off it.
     const double dy = trial % 7 == 0 ? 0.0 : 120.0 * unit(rng) - 60.0;
     const double cx = trial % 14 == 0 ? std::floor(cx0) : cx0;
+    // Every non-target pixel feeds its sector, or only the clear ones (d_n <= feed_ratio d_t).
+    const float feed_ratio = trial % 2 == 0 ? 1.0f : 0.6f;
     alignas(32) float d_t[kChunk];
     alignas(32) float d_n[kChunk];
     alignas(32) float d_ti[kMaxTargetCentres][kChunk];
@@ -57,7 +60,7 @@ void check(Accumulate accumulate, unsigned seed) {
       for (int i = 0; i < n; ++i) d_ti[i][q] = 100.0f + static_cast<float>(rng() % 50);  // ties happen
       d_t[q] = d_ti[0][q];
       for (int i = 1; i < n; ++i) d_t[q] = std::min(d_t[q], d_ti[i][q]);
-      d_n[q] = target ? d_t[q] + 1.0f + level(rng) : d_t[q] - static_cast<float>(rng() % 3);
+      d_n[q] = target ? d_t[q] + 1.0f + level(rng) : d_t[q] * (0.3f + 0.7f * static_cast<float>(unit(rng)));
       for (int c = 0; c < 3; ++c) raw[c][q] = level(rng);
     }
     StepSums want;
@@ -79,7 +82,7 @@ void check(Accumulate accumulate, unsigned seed) {
         ++want_row.e;
         want_row.sx += dx;
         want_row.sxx += dx * dx;
-      } else if (k_sectors > 0) {
+      } else if (k_sectors > 0 && d_n[q] <= feed_ratio * d_t[q]) {
         label = kMaxTargetCentres + diamond_sector(dx, dy, k_sectors);
       }
       if (label >= 0) {
@@ -91,7 +94,8 @@ void check(Accumulate accumulate, unsigned seed) {
     }
     StepSums got;
     RowMoments got_row;
-    accumulate(len, x0, cx, dy, d_t, d_n, d_ti, n, k_sectors, k_sectors / 4.0, raw, got_row, got);
+    accumulate(len, x0, cx, dy, d_t, d_n, d_ti, n, SectorSpec{k_sectors, k_sectors / 4.0, feed_ratio}, raw,
+               got_row, got);
     got.end_row();
     SCOPED_TRACE(trial);
     EXPECT_EQ(got_row.e, want_row.e);

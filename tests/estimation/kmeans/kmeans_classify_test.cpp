@@ -3,7 +3,8 @@
 // their minimum, and the minimum over all non-target centres, in the kernel's documented float
 // expression. The dispatched kernel (AVX2 with its lower-bound skipping on a CPU that has it) and
 // the portable one must give the same d_t and d_ti bit for bit, the same target/non-target
-// decision for every pixel, and the exhaustive d_n on every target pixel.
+// decision for every pixel, and the exhaustive d_n on every pixel not decided early (every target
+// pixel among them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,7 +37,7 @@ float distance(const Chunk& c, int q, const Centres& k, int j, float fy) {
 }
 
 using Kernel = void (*)(int, const float*, const float*, const float*, const float*, float, const CentreArrays&, int,
-                        const CentreArrays&, const int*, int, int, float*, float*, float (*)[kChunk],
+                        const CentreArrays&, const int*, int, int, float, float*, float*, float (*)[kChunk],
                         ChunkScratch&) noexcept;
 
 // Runs `kernel` on random chunks whose pixels and centres are drawn around a few shared colours
@@ -61,6 +62,10 @@ void check_kernel(Kernel kernel, unsigned seed, long& targets) {
     const int n = 1 + static_cast<int>(rng() % kMaxTargetCentres);
     const int m_all = 1 + static_cast<int>(rng() % kMaxAllNonTargetCentres);
     const int first = static_cast<int>(rng() % (kFirstCentres + 1));
+    // The ratio that decides a pixel early (d_n <= decided d_t): 1, the plain classification,
+    // or below it (the interior centres' clear non-target pixels, KMeansTrackerParams::
+    // interior_min_reliability).
+    const float decided = std::array<float, 3>{1.0f, 1.0f / 3.0f, 0.8f}[static_cast<std::size_t>(trial % 3)];
     const float sp = 16.0f / (10.0f + 80.0f * unit(rng));  // position_scale / rho
     const float fy = sp * (60.0f * unit(rng) - 30.0f);
     Chunk chunk;
@@ -102,7 +107,7 @@ void check_kernel(Kernel kernel, unsigned seed, long& targets) {
     alignas(32) float d_ti[kMaxTargetCentres][kChunk];
     ChunkScratch scratch;
     kernel(len, chunk.ky.data(), chunk.ku.data(), chunk.kv.data(), chunk.fx.data(), fy, tc.arrays(), n, nc.arrays(),
-           order.data(), m_all, first, d_t, d_n, d_ti, scratch);
+           order.data(), m_all, first, decided, d_t, d_n, d_ti, scratch);
     for (int q = 0; q < len; ++q) {
       float want_t = std::numeric_limits<float>::infinity();
       for (int i = 0; i < n; ++i) {
@@ -115,10 +120,12 @@ void check_kernel(Kernel kernel, unsigned seed, long& targets) {
       ASSERT_EQ(d_t[q], want_t) << "trial " << trial << " pixel " << q;
       const bool target = want_t < want_n;
       ASSERT_EQ(d_t[q] < d_n[q], target) << "trial " << trial << " pixel " << q;
-      if (target) {
+      // d_n is exact unless the pixel is decided (want_n <= decided want_t), which it tells.
+      ASSERT_EQ(d_n[q] <= decided * d_t[q], want_n <= decided * want_t) << "trial " << trial << " pixel " << q;
+      if (decided * want_t < want_n) {
         ASSERT_EQ(d_n[q], want_n) << "trial " << trial << " pixel " << q;
-        ++targets;
       }
+      targets += target ? 1 : 0;
     }
   }
 }
