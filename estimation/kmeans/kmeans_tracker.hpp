@@ -31,9 +31,10 @@ namespace saccade::estimation::kmeans {
 /// ellipse's perimeter (Ramanujan's approximation); s = 1 is the paper's "every contour pixel"
 /// bounded by the capacity. interior_sectors > 0 adds an extension beyond the paper for background
 /// that lies inside the search ellipse but off its contour: the next frame also uses, as
-/// non-target centres, the mean feature of this frame's non-target pixels in each of K angular
-/// sectors around the ellipse centre (sectors with fewer than interior_min_pixels such pixels
-/// give none). interior_sectors = 0 is the paper's contour-only sampling.
+/// non-target centres, the mean feature of this frame's clear non-target pixels (see
+/// interior_min_reliability) in each of K angular sectors around the ellipse centre (sectors with
+/// fewer than interior_min_pixels such pixels give none). interior_sectors = 0 is the paper's
+/// contour-only sampling.
 struct KMeansTrackerParams {
   int non_target_centres = 16;        ///< m, contour samples (the minimum if spacing > 0; 1..kMax...)
   double contour_sample_spacing_px = 0.0;  ///< s, px of contour per sample; 0: fixed m (>= 0)
@@ -80,7 +81,8 @@ struct KMeansStepResult {
 ///     it (a centre that wins no pixel is kept).
 ///  5. interior_sectors = K > 0 only: sector k of the ellipse (centre c, equal steps of the
 ///     atan2-free "diamond angle" of (x - c_x, y - c_y)) with at least interior_min_pixels
-///     non-target pixels gives an interior centre, the mean feature of those pixels.
+///     clear non-target pixels (d_T / (d_N + d_T) >= interior_min_reliability) gives an interior
+///     centre, the mean feature of those pixels.
 /// The next frame searches the ellipse (c', Sigma', J) and resamples the non-target centres on its
 /// contour. Work is restricted to the ellipse's pixels; the step never allocates.
 class KMeansTracker {

@@ -68,8 +68,8 @@ struct PartnerObservation {
 
 /// Reads a KMeansTrackerParams mapping (non_target_centres, mass_percent, colour_weights [3],
 /// position_scale, min_target_pixels, min_semi_axis_px, box_kmeans_iterations,
-/// contour_sample_spacing_px, max_non_target_centres, interior_sectors, interior_min_pixels; all
-/// optional, defaults those of KMeansTrackerParams).
+/// contour_sample_spacing_px, max_non_target_centres, interior_sectors, interior_min_pixels,
+/// interior_min_reliability; all optional, defaults those of KMeansTrackerParams).
 /// @throws model::config::ConfigError naming file and key.
 [[nodiscard]] KMeansTrackerParams kmeans_tracker_params_from_yaml(const model::config::ConfigNode& node);
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -366,6 +367,11 @@ TEST(KMeansTracker, RejectsBadParametersNamingTheField) {
   p = {};
   p.interior_min_pixels = 0;
   expect_field(p, "interior_min_pixels");
+  for (const double c : {0.49, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    p = {};
+    p.interior_min_reliability = c;
+    expect_field(p, "interior_min_reliability");
+  }
 }
 
 // Contour length and the number of contour samples. A circle of radius r has perimeter 2 pi r

@@ -45,7 +45,7 @@ TEST(TargetImageSize, DiscDiameter) {
 TEST(KMeansTrackerParamsFromYaml, ReadsSamplingOptionsAndNamesBadValues) {
   const auto doc = model::config::ConfigDocument::load_string(
       "tracker:\n  non_target_centres: 12\n  contour_sample_spacing_px: 3.5\n  max_non_target_centres: 48\n"
-      "  interior_sectors: 8\n  interior_min_pixels: 5\n",
+      "  interior_sectors: 8\n  interior_min_pixels: 5\n  interior_min_reliability: 0.75\n",
       "t.yaml");
   const KMeansTrackerParams p = kmeans_tracker_params_from_yaml(doc.root().child("tracker"));
   EXPECT_EQ(p.non_target_centres, 12);
@@ -53,10 +53,12 @@ TEST(KMeansTrackerParamsFromYaml, ReadsSamplingOptionsAndNamesBadValues) {
   EXPECT_EQ(p.max_non_target_centres, 48);
   EXPECT_EQ(p.interior_sectors, 8);
   EXPECT_EQ(p.interior_min_pixels, 5);
+  EXPECT_EQ(p.interior_min_reliability, 0.75);
   const auto empty = model::config::ConfigDocument::load_string("tracker:\n  mass_percent: 99.0\n", "e.yaml");
   const KMeansTrackerParams d = kmeans_tracker_params_from_yaml(empty.root().child("tracker"));
   EXPECT_EQ(d.contour_sample_spacing_px, 0.0);
   EXPECT_EQ(d.interior_sectors, 0);
+  EXPECT_EQ(d.interior_min_reliability, 0.6);
   const auto bad = model::config::ConfigDocument::load_string("tracker:\n  interior_sectors: 17\n", "b.yaml");
   try {
     (void)kmeans_tracker_params_from_yaml(bad.root().child("tracker"));
