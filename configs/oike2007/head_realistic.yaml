@@ -65,6 +65,10 @@ tracker:
   # background inside the ellipse that no contour sample represents. 0 = the paper.
   interior_sectors: 16
   interior_min_pixels: 10
+  # Only clear non-target pixels, d_T / (d_N + d_T) >= 0.6, feed the interior centres (0.5, the
+  # default: every one), so the head's own shade cannot become a background centre when the
+  # camera's gain changes fast (docs/oike2007.md, "Illumination: the fix").
+  interior_min_reliability: 0.6
 
 initialisation:
   box_scale: 0.9

@@ -28,6 +28,17 @@ struct CentreArrays {
   const float* py;
 };
 
+/// Storage of up to K centres for CentreArrays (aligned, so the distance loops vectorise).
+template <int K>
+struct ScaledCentres {
+  alignas(32) float y[K];
+  alignas(32) float u[K];
+  alignas(32) float v[K];
+  alignas(32) float px[K];
+  alignas(32) float py[K];
+  [[nodiscard]] CentreArrays arrays() const noexcept { return {y, u, v, px, py}; }
+};
+
 /// Scratch of the portable classify_chunk: the pixels still undecided after the first centres.
 struct ChunkScratch {
   alignas(32) float y[kChunk];

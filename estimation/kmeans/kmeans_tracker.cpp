@@ -24,17 +24,6 @@ namespace saccade::estimation::kmeans {
 namespace internal {
 namespace {
 
-// Cluster centres in the scaled feature space, structure-of-arrays so the distance loops
-// vectorise.
-template <int K>
-struct ScaledCentres {
-  alignas(32) float y[K];
-  alignas(32) float u[K];
-  alignas(32) float v[K];
-  alignas(32) float px[K];
-  alignas(32) float py[K];
-};
-
 struct Scaling {
   float sy, su, sv;  // sqrt of the colour weights
   float sp;          // position_scale / rho, per px
@@ -411,8 +400,8 @@ KMeansStepResult KMeansTracker::step(const cv::Mat& frame,
   // outside and the pixel loop inside: the inner loops are element-wise (no reduction) and
   // vectorise across pixels.
   constexpr int kChunk = internal::kChunk;
-  const internal::CentreArrays tc_arrays{tc.y, tc.u, tc.v, tc.px, tc.py};
-  const internal::CentreArrays nc_arrays{nc.y, nc.u, nc.v, nc.px, nc.py};
+  const internal::CentreArrays tc_arrays = tc.arrays();
+  const internal::CentreArrays nc_arrays = nc.arrays();
   constexpr int kOrderSlots = 8;
   int order[kOrderSlots][internal::kMaxAllNonTargetCentres];
   bool order_ready[kOrderSlots] = {};

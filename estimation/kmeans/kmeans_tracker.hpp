@@ -42,9 +42,10 @@ struct KMeansTrackerParams {
   int interior_sectors = 0;           ///< K, interior non-target sectors (0..kMaxInteriorCentres)
   int interior_min_pixels = 10;       ///< non-target pixels a sector needs for a centre (>= 1)
   /// c: only clear non-target pixels feed the interior centres, those whose complement of eq.
-  /// (9)'s ratio, d_T / (d_N + d_T), is at least c (d_N <= (1 - c) / c d_T); 0.5: every
-  /// non-target pixel. ([0.5, 1))
-  double interior_min_reliability = 0.6;
+  /// (9)'s ratio, d_T / (d_N + d_T), is at least c (d_N <= (1 - c) / c d_T); 0.5 (the default):
+  /// every non-target pixel, the rule as first built; the head configs use 0.6
+  /// (docs/oike2007.md, "Illumination: the fix"). ([0.5, 1))
+  double interior_min_reliability = 0.5;
   double mass_percent = 99.0;         ///< P of eq. (6), percent in (0, 100)
   Eigen::Vector3d colour_weights{1.0, 1.0, 1.0};  ///< w_Y, w_U, w_V (>= 0, not all 0)
   double position_scale = 16.0;       ///< s_p, 8-bit levels per ellipse radius (>= 0)

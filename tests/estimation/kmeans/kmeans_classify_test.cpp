@@ -18,10 +18,7 @@
 namespace saccade::estimation::kmeans::internal {
 namespace {
 
-struct Centres {
-  alignas(32) std::array<float, kMaxAllNonTargetCentres> y{}, u{}, v{}, px{}, py{};
-  [[nodiscard]] CentreArrays arrays() const { return {y.data(), u.data(), v.data(), px.data(), py.data()}; }
-};
+using Centres = ScaledCentres<kMaxAllNonTargetCentres>;
 
 struct Chunk {
   alignas(32) std::array<float, kChunk> ky{}, ku{}, kv{}, fx{};
@@ -78,8 +75,8 @@ void check_kernel(Kernel kernel, unsigned seed, long& targets) {
       chunk.kv[static_cast<std::size_t>(q)] = k[2];
       chunk.fx[static_cast<std::size_t>(q)] = sp * static_cast<float>(x0 + q);
     }
-    Centres tc;
-    Centres nc;
+    Centres tc{};
+    Centres nc{};
     const auto fill = [&](Centres& c, int count) {
       for (int j = 0; j < count; ++j) {
         float k[3];

@@ -5,10 +5,10 @@
 // turning down, docs/oike2007.md "Illumination"). With every non-target pixel feeding the
 // interior centres (interior_min_reliability 0.5, the rule before 2026-12-21) the rejected limb
 // pixels become centres of the face's own shade and the face is lost; with the clear-pixel rule
-// (the default, 0.6) the tracker keeps the head in every frame, as the paper's contour-only
+// (0.6, the head configs') the tracker keeps the head in every frame, as the paper's contour-only
 // sampling does. (That the interior centres still reject background inside the search ring, what
 // they were added for, is KMeansTracker.InteriorCentresRejectPatchInsideTheRing, run with the
-// default rule.)
+// head configs' rule.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -108,7 +108,7 @@ TEST(KMeansInteriorGain, EveryNonTargetPixelFeedingTheInteriorCentresLosesTheFac
 }
 
 TEST(KMeansInteriorGain, ClearNonTargetPixelsOnlyKeepTheHeadUnderAGainDrop) {
-  const TrackRecord run = track(Scene{}, KMeansTrackerParams{.interior_sectors = 16}, kFrames);
+  const TrackRecord run = track(Scene{}, interior_params(0.6), kFrames);
   EXPECT_EQ(run.frames_on_target, kFrames);
   EXPECT_LT(run.worst_error_px, kRadius / 4);
   // The paper's contour-only sampling holds it too.

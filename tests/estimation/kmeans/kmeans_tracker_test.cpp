@@ -450,6 +450,7 @@ TEST(KMeansTracker, InteriorCentresRejectPatchInsideTheRing) {
   const double j = test_j(99.0);
   KMeansTrackerParams interior;
   interior.interior_sectors = 4;
+  interior.interior_min_reliability = 0.6;  // the head configs' clear-pixel rule (0.5 passes as well)
   const KMeansTracker tracker(interior);
 
   cv::Mat frame_a = uniform_frame(kOrange);

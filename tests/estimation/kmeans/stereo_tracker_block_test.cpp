@@ -58,7 +58,7 @@ TEST(KMeansTrackerParamsFromYaml, ReadsSamplingOptionsAndNamesBadValues) {
   const KMeansTrackerParams d = kmeans_tracker_params_from_yaml(empty.root().child("tracker"));
   EXPECT_EQ(d.contour_sample_spacing_px, 0.0);
   EXPECT_EQ(d.interior_sectors, 0);
-  EXPECT_EQ(d.interior_min_reliability, 0.6);
+  EXPECT_EQ(d.interior_min_reliability, 0.5);
   const auto bad = model::config::ConfigDocument::load_string("tracker:\n  interior_sectors: 17\n", "b.yaml");
   try {
     (void)kmeans_tracker_params_from_yaml(bad.root().child("tracker"));
