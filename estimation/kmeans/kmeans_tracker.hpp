@@ -31,15 +31,21 @@ namespace saccade::estimation::kmeans {
 /// ellipse's perimeter (Ramanujan's approximation); s = 1 is the paper's "every contour pixel"
 /// bounded by the capacity. interior_sectors > 0 adds an extension beyond the paper for background
 /// that lies inside the search ellipse but off its contour: the next frame also uses, as
-/// non-target centres, the mean feature of this frame's non-target pixels in each of K angular
-/// sectors around the ellipse centre (sectors with fewer than interior_min_pixels such pixels
-/// give none). interior_sectors = 0 is the paper's contour-only sampling.
+/// non-target centres, the mean feature of this frame's clear non-target pixels (see
+/// interior_min_reliability) in each of K angular sectors around the ellipse centre (sectors with
+/// fewer than interior_min_pixels such pixels give none). interior_sectors = 0 is the paper's
+/// contour-only sampling.
 struct KMeansTrackerParams {
   int non_target_centres = 16;        ///< m, contour samples (the minimum if spacing > 0; 1..kMax...)
   double contour_sample_spacing_px = 0.0;  ///< s, px of contour per sample; 0: fixed m (>= 0)
   int max_non_target_centres = kMaxNonTargetCentres;  ///< cap on m when s > 0 (m..kMax...)
   int interior_sectors = 0;           ///< K, interior non-target sectors (0..kMaxInteriorCentres)
   int interior_min_pixels = 10;       ///< non-target pixels a sector needs for a centre (>= 1)
+  /// c: only clear non-target pixels feed the interior centres, those whose complement of eq.
+  /// (9)'s ratio, d_T / (d_N + d_T), is at least c (d_N <= (1 - c) / c d_T); 0.5 (the default):
+  /// every non-target pixel, the rule as first built; the head configs use 0.6
+  /// (docs/oike2007.md, "Illumination: the fix"). ([0.5, 1))
+  double interior_min_reliability = 0.5;
   double mass_percent = 99.0;         ///< P of eq. (6), percent in (0, 100)
   Eigen::Vector3d colour_weights{1.0, 1.0, 1.0};  ///< w_Y, w_U, w_V (>= 0, not all 0)
   double position_scale = 16.0;       ///< s_p, 8-bit levels per ellipse radius (>= 0)
@@ -76,7 +82,8 @@ struct KMeansStepResult {
 ///     it (a centre that wins no pixel is kept).
 ///  5. interior_sectors = K > 0 only: sector k of the ellipse (centre c, equal steps of the
 ///     atan2-free "diamond angle" of (x - c_x, y - c_y)) with at least interior_min_pixels
-///     non-target pixels gives an interior centre, the mean feature of those pixels.
+///     clear non-target pixels (d_T / (d_N + d_T) >= interior_min_reliability) gives an interior
+///     centre, the mean feature of those pixels.
 /// The next frame searches the ellipse (c', Sigma', J) and resamples the non-target centres on its
 /// contour. Work is restricted to the ellipse's pixels; the step never allocates.
 class KMeansTracker {

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -366,6 +367,11 @@ TEST(KMeansTracker, RejectsBadParametersNamingTheField) {
   p = {};
   p.interior_min_pixels = 0;
   expect_field(p, "interior_min_pixels");
+  for (const double c : {0.49, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    p = {};
+    p.interior_min_reliability = c;
+    expect_field(p, "interior_min_reliability");
+  }
 }
 
 // Contour length and the number of contour samples. A circle of radius r has perimeter 2 pi r
@@ -444,6 +450,7 @@ TEST(KMeansTracker, InteriorCentresRejectPatchInsideTheRing) {
   const double j = test_j(99.0);
   KMeansTrackerParams interior;
   interior.interior_sectors = 4;
+  interior.interior_min_reliability = 0.6;  // the head configs' clear-pixel rule (0.5 passes as well)
   const KMeansTracker tracker(interior);
 
   cv::Mat frame_a = uniform_frame(kOrange);
