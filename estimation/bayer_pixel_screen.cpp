@@ -4,6 +4,7 @@
 // __builtin_cpu_supports("avx2"). Other architectures get the SSE2-shaped body on plain scalar
 // "vectors" of one byte.
 #include "estimation/bayer_pixel_screen.hpp"
+#include "model/cpu_features.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -403,8 +404,7 @@ const ScreenKernels& sse2_screen_kernels() noexcept {
 const ScreenKernels& screen_kernels() noexcept {
 #if defined(SACCADE_SCREEN_X86)
   static const ScreenKernels avx2_kernels{&avx2::frame_moments, &avx2::frame_survivors, "avx2"};
-  static const bool has_avx2 = __builtin_cpu_supports("avx2") != 0;
-  return has_avx2 ? avx2_kernels : sse2_screen_kernels();
+  return model::cpu_has_avx2() ? avx2_kernels : sse2_screen_kernels();
 #else
   return sse2_screen_kernels();
 #endif

@@ -1,5 +1,6 @@
 // The K-means tracker's per-pixel sums over a chunk; see kmeans_chunk_sums.hpp.
 #include "estimation/kmeans/kmeans_chunk_sums.hpp"
+#include "model/cpu_features.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -322,8 +323,7 @@ SACCADE_KMEANS_AVX2 void accumulate_chunk_avx2(int len, int x0, double cx0, doub
 
 bool accumulate_chunk_uses_avx2() noexcept {
 #if defined(SACCADE_KMEANS_HAVE_AVX2_SUMS)
-  static const bool has = __builtin_cpu_supports("avx2") != 0;
-  return has;
+  return model::cpu_has_avx2();
 #else
   return false;
 #endif

@@ -1,5 +1,6 @@
 // The K-means tracker's classification kernel (eq. 3-4); see kmeans_classify.hpp.
 #include "estimation/kmeans/kmeans_classify.hpp"
+#include "model/cpu_features.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -236,8 +237,7 @@ SACCADE_KMEANS_AVX2 void classify_chunk_avx2(int len, const float* ky, const flo
 
 bool classify_chunk_uses_avx2() noexcept {
 #if defined(SACCADE_KMEANS_HAVE_AVX2_KERNEL)
-  static const bool has = __builtin_cpu_supports("avx2") != 0;
-  return has;
+  return model::cpu_has_avx2();
 #else
   return false;
 #endif

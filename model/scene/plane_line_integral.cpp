@@ -1,5 +1,6 @@
 // Prefix-sum texture and the per-pixel segment mean; the method is in plane_line_integral.hpp.
 #include "model/scene/plane_line_integral.hpp"
+#include "model/cpu_features.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -394,8 +395,7 @@ std::atomic<bool> plane_simd{true};
 
 [[maybe_unused]] bool cpu_has_avx2_fma() {
 #if defined(SACCADE_PLANE_AVX2)
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return has && plane_simd.load(std::memory_order_relaxed);
+  return model::cpu_has_avx2_fma() && plane_simd.load(std::memory_order_relaxed);
 #else
   return false;
 #endif

@@ -1,5 +1,6 @@
 // Photo-electrons, noise and quantisation; see sensor.hpp.
 #include "model/scene/sensor.hpp"
+#include "model/cpu_features.hpp"
 
 #include <fmt/format.h>
 
@@ -187,10 +188,6 @@ SACCADE_SENSOR_AVX2 int photo_electrons_to_dn_avx2(const float* value, const flo
   return j;
 }
 
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 #endif
 
 }  // namespace
@@ -286,7 +283,7 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
         float* d = deviate.data() + (4 * whole_begin - first);
         std::uint64_t group = whole_begin;
 #if defined(__x86_64__)
-        if (cpu_has_avx2()) {
+        if (model::cpu_has_avx2()) {
           const std::uint64_t count = (whole_end - whole_begin) / 4 * 4;
           group_deviates_avx2(key, group, count, quantiles.data(), d);
           group += count;
@@ -306,7 +303,7 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
     // The DN go straight to the output row (the AVX2 path also looks the gamma table up).
     int done = 0;
 #if defined(__x86_64__)
-    if (cpu_has_avx2()) {
+    if (model::cpu_has_avx2()) {
       done = photo_electrons_to_dn_avx2(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear,
                                         linear ? nullptr : lut.data(), o, index.data());
     }

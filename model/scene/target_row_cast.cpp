@@ -1,5 +1,6 @@
 // AVX2 ray cast of an ellipsoid target along a pixel row; see target_row_cast.hpp.
 #include "model/scene/target_row_cast.hpp"
+#include "model/cpu_features.hpp"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -84,12 +85,7 @@ SACCADE_CAST_AVX2 void cast_row_avx2(const EllipsoidTarget& shape, const TargetI
 #endif
 
 bool target_row_cast_available() {
-#if defined(__x86_64__)
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return has;
-#else
-  return false;
-#endif
+  return model::cpu_has_avx2_fma();
 }
 
 void target_row_cast(const EllipsoidTarget& shape, const TargetInstant& instant, int row, int col0, int width, int ss,
