@@ -1,7 +1,7 @@
 // The pixel screen's necessary condition (from the eq. (8) thresholds) and its kernels: the
 // kernel body (bayer_pixel_screen_kernel.inl) is compiled once with SSE2 (the x86-64 baseline)
 // and once with __attribute__((target("avx2"))); screen_kernels() picks by
-// __builtin_cpu_supports("avx2"). Other architectures get the SSE2-shaped body on plain scalar
+// model::cpu_has_avx2() (model/cpu_features.hpp). Other architectures get the SSE2-shaped body on plain scalar
 // "vectors" of one byte.
 #include "estimation/bayer_pixel_screen.hpp"
 #include "model/cpu_features.hpp"
