@@ -44,8 +44,9 @@ void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode&
 /// real link. Lockstep: a reply timeout of LockstepClock::kSettleTimeout. The simulated world
 /// stands still while the loop waits for a reply, so a reply late in wall time (a loaded
 /// machine) is no link fault there; with the real-time timeouts a descheduled simulator thread
-/// cost a reading, the loop kept the previous angle, and two runs of one config differed. A
-/// URI's own timeout_ms still wins (a test of the timeout itself).
+/// cost a reading, the loop kept the previous angle, and two runs of one config differed. It is
+/// also the floor under a URI's own timeout_ms there (min_reply_timeout): a shipped config's
+/// wall-clock timeout_ms=500 made a loaded machine's late VISCA reply a device error in lockstep.
 [[nodiscard]] DriverDefaults driver_defaults(RunClock clock);
 /// Lockstep only: fails `root`.cameras naming the first camera whose URI is not `sim:`.
 void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& root,

@@ -51,6 +51,7 @@ Parsed parse(std::string_view uri, const DriverDefaults& defaults = {}) {
     if (ms <= 0) bad(uri, "'timeout_ms' must be > 0");
     p.timeout = std::chrono::milliseconds(ms);
   }
+  p.timeout = defaults.floored(p.timeout);
   p.mode = take("mode");
   if (!p.mode.empty() && p.mode != "velocity" && p.mode != "position") bad(uri, "'mode' must be velocity or position, got '" + p.mode + "'");
   if (p.kind == Parsed::Kind::kSerial) {

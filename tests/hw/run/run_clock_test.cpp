@@ -56,11 +56,19 @@ TEST(DriverDefaults, LockstepGivesEverySimulatedDriverTheSettleTimeoutPerReply) 
   EXPECT_EQ(dynamic_cast<visca::ViscaZoomFocus&>(*lens).link().config().command_timeout, milliseconds(5000));
 }
 
-TEST(DriverDefaults, TheUrisOwnTimeoutWins) {
-  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+ptu:?timeout_ms=250"), milliseconds(250));
-  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+dynamixel:?ids=1,2&timeout_ms=40"), milliseconds(40));
-  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+visca:own_timeout?timeout_ms=500"), milliseconds(500));
+// On the wall clock the URI's own timeout wins; in lockstep the settle timeout is a floor under
+// it (a wall-time bound written for a real link must not make a late simulator reply a device
+// error there), and a longer one stands.
+TEST(DriverDefaults, TheUrisOwnTimeoutWinsOnTheWallClockAndIsFlooredInLockstep) {
   EXPECT_EQ(reply_timeout(RunClock::kWall, "devsim+ptu:?timeout_ms=250"), milliseconds(250));
+  EXPECT_EQ(reply_timeout(RunClock::kWall, "devsim+dynamixel:?ids=1,2&timeout_ms=40"), milliseconds(40));
+  EXPECT_EQ(reply_timeout(RunClock::kWall, "devsim+visca:own_timeout_wall?timeout_ms=500"), milliseconds(500));
+  EXPECT_EQ(driver_defaults(RunClock::kLockstep).min_reply_timeout, milliseconds(5000));
+  EXPECT_FALSE(driver_defaults(RunClock::kWall).min_reply_timeout.has_value());
+  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+ptu:?timeout_ms=250"), milliseconds(5000));
+  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+dynamixel:?ids=1,2&timeout_ms=40"), milliseconds(5000));
+  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+visca:own_timeout?timeout_ms=500"), milliseconds(5000));
+  EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+ptu:?timeout_ms=9000"), milliseconds(9000));
 }
 
 TEST(RequireSimulatedPanTilt, LockstepRefusesARealUnitNamingTheKey) {
