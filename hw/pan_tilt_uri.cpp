@@ -167,7 +167,6 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
     c.name = std::string(name);
     if (!mode.empty()) c.mode = to_mode(uri, mode);
     if (!timeout.empty()) c.command_timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
-    else if (defaults.reply_timeout) c.command_timeout = *defaults.reply_timeout;
     c.command_timeout = defaults.floored(c.command_timeout);
     const std::string accel = take("accel");
     if (!accel.empty()) c.acceleration_rad_s2 = to_positive_double(uri, "accel", accel);
@@ -198,8 +197,7 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
     }
     if (!mode.empty()) c.mode = to_mode(uri, mode);
     if (!timeout.empty()) c.timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
-    else if (defaults.reply_timeout) c.timeout = *defaults.reply_timeout;
-    if (defaults.min_reply_timeout && c.timeout < *defaults.min_reply_timeout) c.timeout = *defaults.min_reply_timeout;
+    c.timeout = defaults.floored(c.timeout);
     const std::string baud = take("baud");
     const std::string ids = take("ids");
     const std::string wd = take("watchdog_ms");

@@ -38,8 +38,7 @@ void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode&
 
 DriverDefaults driver_defaults(RunClock clock) {
   if (clock != RunClock::kLockstep) return {};
-  const auto settle = std::chrono::duration_cast<std::chrono::milliseconds>(LockstepClock::kSettleTimeout);
-  return {settle, settle};
+  return {std::chrono::duration_cast<std::chrono::milliseconds>(LockstepClock::kSettleTimeout)};
 }
 
 void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& root, const std::vector<std::string>& names,

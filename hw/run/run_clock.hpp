@@ -39,14 +39,13 @@ enum class RunClock { kWall, kLockstep };
 /// Lockstep only: fails `node`.`key` unless `uri` is a simulated pan-tilt or zoom-focus unit (devsim+...).
 void require_simulated_pan_tilt(RunClock clock, const model::config::ConfigNode& node, const std::string& key,
                                 const std::string& uri);
-/// What the run's unit drivers get where their URIs set nothing (hw/driver_defaults.hpp). On
-/// the wall clock nothing: each driver's own reply timeout (20 ms, 100 ms), which models a
-/// real link. Lockstep: a reply timeout of LockstepClock::kSettleTimeout. The simulated world
-/// stands still while the loop waits for a reply, so a reply late in wall time (a loaded
-/// machine) is no link fault there; with the real-time timeouts a descheduled simulator thread
-/// cost a reading, the loop kept the previous angle, and two runs of one config differed. It is
-/// also the floor under a URI's own timeout_ms there (min_reply_timeout): a shipped config's
-/// wall-clock timeout_ms=500 made a loaded machine's late VISCA reply a device error in lockstep.
+/// What the run's unit drivers get (hw/driver_defaults.hpp). On the wall clock nothing: each
+/// driver's reply timeout (the URI's timeout_ms, else 20 ms / 100 ms), which models a real link.
+/// Lockstep: every reply timeout raised to LockstepClock::kSettleTimeout (min_reply_timeout).
+/// The simulated world stands still while the loop waits for a reply, so a reply late in wall
+/// time (a loaded machine) is no link fault there; with the real-time timeouts a descheduled
+/// simulator thread cost a reading, and two runs of one config differed (also through a shipped
+/// config's wall-clock timeout_ms=500 on a VISCA link under stress-ng).
 [[nodiscard]] DriverDefaults driver_defaults(RunClock clock);
 /// Lockstep only: fails `root`.cameras naming the first camera whose URI is not `sim:`.
 void require_simulated_cameras(RunClock clock, const model::config::ConfigNode& root,

@@ -38,7 +38,6 @@ Parsed parse(std::string_view uri, const DriverDefaults& defaults = {}) {
   const std::string_view scheme = uri.substr(0, colon);
   std::string_view rest = uri.substr(colon + 1);
   Parsed p{};
-  if (defaults.reply_timeout) p.timeout = *defaults.reply_timeout;
   if (scheme == "visca") p.kind = Parsed::Kind::kSerial;
   else if (scheme == "visca-ip") p.kind = Parsed::Kind::kIp;
   else if (scheme == "devsim+visca") p.kind = Parsed::Kind::kDevsim;

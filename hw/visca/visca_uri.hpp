@@ -4,7 +4,7 @@
 //   visca-ip:192.168.0.100:52381              VISCA over IP (UDP; port default 52381)
 //   devsim+visca:left                         the simulated camera `left` on a pty
 //   devsim+visca-ip:left                      the simulated camera `left` on loopback UDP
-// Optional keys: timeout_ms=<per reply> (default: DriverDefaults::reply_timeout, else 100),
+// Optional keys: timeout_ms=<per reply> (default 100; raised to DriverDefaults::min_reply_timeout),
 // mode=velocity|position (pan-tilt).
 // One camera is one link: a pan-tilt and a zoom-focus device made from URIs naming the same
 // port (or the same simulated camera) share it (hw/visca/visca_link.hpp), and keys that

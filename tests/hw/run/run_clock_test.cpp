@@ -36,7 +36,7 @@ milliseconds reply_timeout(RunClock clock, const std::string& uri) {
 }
 
 TEST(DriverDefaults, WallClockLeavesEachDriverItsOwnReplyTimeout) {
-  EXPECT_FALSE(driver_defaults(RunClock::kWall).reply_timeout.has_value());
+  EXPECT_FALSE(driver_defaults(RunClock::kWall).min_reply_timeout.has_value());
   // The drivers' defaults: PTU 100 ms per reply, DYNAMIXEL 20 ms per status (hw/pan_tilt_uri.hpp).
   EXPECT_EQ(reply_timeout(RunClock::kWall, "devsim+ptu:"), milliseconds(100));
   EXPECT_EQ(reply_timeout(RunClock::kWall, "devsim+dynamixel:?ids=1,2&mode=position"), milliseconds(20));
@@ -46,7 +46,7 @@ TEST(DriverDefaults, WallClockLeavesEachDriverItsOwnReplyTimeout) {
 TEST(DriverDefaults, LockstepGivesEverySimulatedDriverTheSettleTimeoutPerReply) {
   // LockstepClock::kSettleTimeout is 5 s: 5000 ms.
   ASSERT_EQ(LockstepClock::kSettleTimeout, std::chrono::seconds(5));
-  EXPECT_EQ(driver_defaults(RunClock::kLockstep).reply_timeout, milliseconds(5000));
+  EXPECT_EQ(driver_defaults(RunClock::kLockstep).min_reply_timeout, milliseconds(5000));
   EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+ptu:"), milliseconds(5000));
   EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+dynamixel:?ids=1,2&mode=position"), milliseconds(5000));
   EXPECT_EQ(reply_timeout(RunClock::kLockstep, "devsim+visca:lockstep_defaults"), milliseconds(5000));
