@@ -5,9 +5,6 @@
 #include <algorithm>
 
 namespace saccade::hw::dynamixel {
-namespace {
-using Clock = std::chrono::steady_clock;
-}
 
 Status Bus::send(std::uint8_t id, Instruction inst, std::span<const std::uint8_t> params) {
   (void)transport_.flush();
@@ -23,12 +20,12 @@ Status Bus::send(std::uint8_t id, Instruction inst, std::span<const std::uint8_t
   return Status::success();
 }
 
-Status Bus::receive(Clock::time_point& deadline) {
+Status Bus::receive(ReplyDeadline& deadline) {
   for (;;) {
     const DecodeResult d = decoder_.next(packet_);
     if (d == DecodeResult::kPacket) {
       if (packet_.is_status()) {
-        deadline = Clock::now() + timeout_;
+        deadline = ReplyDeadline::after(timeout_);
         return Status::success();
       }
       continue;  // an instruction packet: our own echo on a loop-back adapter
@@ -37,13 +34,11 @@ Status Bus::receive(Clock::time_point& deadline) {
       ++counters_.crc_errors;
       continue;
     }
-    const auto now = Clock::now();
-    if (now >= deadline) {
+    const IoResult r = deadline.read(transport_, rx_);
+    if (r.code == IoCode::kTimeout) {
       ++counters_.timeouts;
       return Status::error("dynamixel: status timeout");
     }
-    const IoResult r = transport_.read_some(rx_, deadline - now);
-    if (r.code == IoCode::kTimeout) continue;
     if (!r.ok()) return Status::deactivate("dynamixel: link lost");
     decoder_.feed(std::span<const std::uint8_t>(rx_.data(), r.bytes));
   }
@@ -60,7 +55,7 @@ Status Bus::check_error(std::uint8_t error) {
 Status Bus::transact(std::uint8_t id, Instruction inst, std::span<const std::uint8_t> params) {
   Status s = send(id, inst, params);
   if (!s.ok()) return s;
-  auto deadline = Clock::now() + timeout_;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout_);
   for (;;) {
     s = receive(deadline);
     if (!s.ok()) return s;
@@ -130,7 +125,7 @@ Status Bus::sync_read(std::uint16_t address, std::uint16_t length, std::span<con
   std::array<bool, kMaxIds> got{};
   std::size_t remaining = ids.size();
   Status worst = Status::success();
-  auto deadline = Clock::now() + timeout_;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout_);
   while (remaining > 0) {
     s = receive(deadline);
     if (!s.ok()) return s;
@@ -163,7 +158,7 @@ Status Bus::fast_sync_read(std::uint16_t address, std::uint16_t length, std::spa
   if (!s.ok()) return s;
   // The one status is unstuffed; late statuses of other transactions (other IDs) are dropped.
   decoder_.set_unstuffing(false);
-  auto deadline = Clock::now() + timeout_;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout_);
   for (;;) {
     s = receive(deadline);
     if (!s.ok()) break;

@@ -17,6 +17,7 @@
 
 #include "hw/device.hpp"
 #include "hw/dynamixel/protocol2.hpp"
+#include "hw/transport/reply_deadline.hpp"
 #include "hw/transport/transport.hpp"
 
 namespace saccade::hw::dynamixel {
@@ -64,8 +65,9 @@ class Bus {
 
  private:
   Status send(std::uint8_t id, Instruction inst, std::span<const std::uint8_t> params);
-  /// Waits for the next status packet from any ID into packet_.
-  Status receive(std::chrono::steady_clock::time_point& deadline);
+  /// Waits for the next status packet from any ID into packet_; a status restarts the
+  /// deadline (each status of a Sync Read gets the timeout).
+  Status receive(ReplyDeadline& deadline);
   Status check_error(std::uint8_t error);
   Status transact(std::uint8_t id, Instruction inst, std::span<const std::uint8_t> params);
 

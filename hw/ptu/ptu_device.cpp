@@ -13,7 +13,6 @@
 namespace saccade::hw::ptu {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kArcsecToRad = std::numbers::pi / (180.0 * 3600.0);
 
 /// Small fixed command buffer: "PS-12345 TS678 ".
@@ -62,16 +61,14 @@ Status PtuDevice::fail(std::string message) {
   return Status::error(last_error_);
 }
 
-IoCode PtuDevice::next_line(Clock::time_point deadline) {
+IoCode PtuDevice::next_line(ReplyDeadline& deadline) {
   for (;;) {
     if (rx_pos_ < rx_len_) {
       rx_pos_ += lines_.feed(std::span<const std::uint8_t>(rx_.data() + rx_pos_, rx_len_ - rx_pos_));
       if (lines_.line_ready()) return IoCode::kOk;
       continue;
     }
-    const auto now = Clock::now();
-    if (now >= deadline) return IoCode::kTimeout;
-    const IoResult r = transport_->read_some(rx_, deadline - now);
+    const IoResult r = deadline.read(*transport_, rx_);
     if (!r.ok()) return r.code;
     rx_pos_ = 0;
     rx_len_ = r.bytes;
@@ -99,7 +96,7 @@ Status PtuDevice::exchange(std::string_view commands, std::size_t expected, std:
     return Status::deactivate("ptu: link lost (write failed)");
   }
   std::size_t got = 0;
-  auto deadline = Clock::now() + timeout;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout);
   while (got < expected) {
     const IoCode c = next_line(deadline);
     if (c == IoCode::kTimeout) {
@@ -123,7 +120,7 @@ Status PtuDevice::exchange(std::string_view commands, std::size_t expected, std:
         ++tilt_limit_events_;
       } else if (got < expected) {
         answers_[got++] = Answer{r.kind, r.has_value, r.value};
-        deadline = Clock::now() + timeout;
+        deadline = ReplyDeadline::after(timeout);
       }
     }
   }
@@ -166,7 +163,7 @@ bool PtuDevice::resync() {
     on_event(w.code == IoCode::kTimeout ? LinkEvent::kMissed : LinkEvent::kIoFailure);
     return false;
   }
-  const auto deadline = Clock::now() + config_.command_timeout;
+  ReplyDeadline deadline = ReplyDeadline::after(config_.command_timeout);
   for (;;) {
     const IoCode c = next_line(deadline);
     if (c == IoCode::kTimeout) {

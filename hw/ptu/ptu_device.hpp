@@ -30,6 +30,7 @@
 
 #include "hw/pan_tilt_device.hpp"
 #include "hw/transport/link_state.hpp"
+#include "hw/transport/reply_deadline.hpp"
 #include "hw/ptu/ptu_reply.hpp"
 #include "hw/transport/transport.hpp"
 
@@ -117,7 +118,7 @@ class PtuDevice final : public PanTiltDevice {
   bool resync();
   void on_event(LinkEvent e) { link_ = next_link(link_, e, config_.max_failures); }
   /// Reads and parses input until a line is complete; kOk, kTimeout or kClosed/kError.
-  IoCode next_line(std::chrono::steady_clock::time_point deadline);
+  IoCode next_line(ReplyDeadline& deadline);
   Status fail(std::string message);
 
   std::unique_ptr<Transport> transport_;

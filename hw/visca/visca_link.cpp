@@ -46,13 +46,11 @@ Status ViscaLink::send(std::span<const std::uint8_t> packet, PayloadType ip_type
   return lost("write failed");
 }
 
-IoCode ViscaLink::receive(Clock::time_point deadline, Received& out) {
+IoCode ViscaLink::receive(ReplyDeadline& deadline, Received& out) {
   for (;;) {
     if (config_.framing == Framing::kIp) {
-      const auto now = Clock::now();
-      if (now >= deadline) return IoCode::kTimeout;
       std::array<std::uint8_t, 64> d{};
-      const IoResult r = transport_->read_some(d, deadline - now);
+      const IoResult r = deadline.read(*transport_, d);
       if (!r.ok()) return r.code;
       const auto m = decode_ip(std::span<const std::uint8_t>(d.data(), r.bytes));
       if (!m || (m->type != PayloadType::kReply && m->type != PayloadType::kControlReply)) {
@@ -89,9 +87,7 @@ IoCode ViscaLink::receive(Clock::time_point deadline, Received& out) {
       out.control = false;
       return IoCode::kOk;
     }
-    const auto now = Clock::now();
-    if (now >= deadline) return IoCode::kTimeout;
-    const IoResult r = transport_->read_some(rx_, deadline - now);
+    const IoResult r = deadline.read(*transport_, rx_);
     if (!r.ok()) return r.code;
     rx_pos_ = 0;
     rx_len_ = r.bytes;
@@ -145,7 +141,7 @@ bool ViscaLink::resync() {
   if (config_.framing == Framing::kSerial) {
     const Packet probe = version_inquiry(config_.address);
     if (!send(probe.view(), PayloadType::kInquiry, config_.command_timeout).ok()) return false;
-    const auto deadline = Clock::now() + config_.command_timeout;
+    ReplyDeadline deadline = ReplyDeadline::after(config_.command_timeout);
     for (;;) {
       Received r;
       const IoCode c = receive(deadline, r);
@@ -172,7 +168,7 @@ Status ViscaLink::cancel(int socket, std::chrono::milliseconds timeout) {
   Status s = send(p.view(), PayloadType::kCommand, timeout);
   if (!s.ok()) return s;
   ++counters_.cancels;
-  auto deadline = Clock::now() + timeout;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout);
   for (;;) {
     Received r;
     const IoCode c = receive(deadline, r);
@@ -188,7 +184,7 @@ Status ViscaLink::cancel(int socket, std::chrono::milliseconds timeout) {
       return Status::success();
     }
     settle(r);
-    deadline = Clock::now() + timeout;
+    deadline = ReplyDeadline::after(timeout);
   }
 }
 
@@ -212,7 +208,7 @@ Status ViscaLink::exchange_command(const Packet& packet, Job job, bool wait_comp
   const std::uint32_t seq = sequence_;
   const bool ip = config_.framing == Framing::kIp;
   int socket = 0;
-  auto deadline = Clock::now() + timeout;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout);
   for (;;) {
     Received r;
     const IoCode c = receive(deadline, r);
@@ -224,7 +220,7 @@ Status ViscaLink::exchange_command(const Packet& packet, Job job, bool wait_comp
       socket = p.socket;
       sockets_[static_cast<std::size_t>(socket - 1)] = {job, seq};
       if (!wait_completion) break;
-      deadline = Clock::now() + timeout;
+      deadline = ReplyDeadline::after(timeout);
       continue;
     }
     if (ours && socket == 0 && p.kind == ReplyKind::kError && p.socket == 0) {
@@ -252,7 +248,7 @@ Status ViscaLink::exchange_command(const Packet& packet, Job job, bool wait_comp
       break;
     }
     settle(r);
-    deadline = Clock::now() + timeout;
+    deadline = ReplyDeadline::after(timeout);
   }
   on_event(LinkEvent::kReplyOk);
   return Status::success();
@@ -262,7 +258,7 @@ Status ViscaLink::exchange_inquiry(const Packet& packet, Reply& answer, std::chr
   Status s = send(packet.view(), PayloadType::kInquiry, timeout);
   if (!s.ok()) return s;
   const std::uint32_t seq = sequence_;
-  auto deadline = Clock::now() + timeout;
+  ReplyDeadline deadline = ReplyDeadline::after(timeout);
   for (;;) {
     Received r;
     const IoCode c = receive(deadline, r);
@@ -281,7 +277,7 @@ Status ViscaLink::exchange_inquiry(const Packet& packet, Reply& answer, std::chr
       return Status::success();
     }
     settle(r);
-    deadline = Clock::now() + timeout;
+    deadline = ReplyDeadline::after(timeout);
   }
 }
 
@@ -307,7 +303,7 @@ Status ViscaLink::startup() {
   link_ = next_link(Link{}, LinkEvent::kStarted, config_.max_failures);
   const auto t = config_.startup_timeout;
   auto expect = [&](ReplyKind kind, Received& r) -> Status {
-    const auto deadline = Clock::now() + t;
+    ReplyDeadline deadline = ReplyDeadline::after(t);
     for (;;) {
       const IoCode c = receive(deadline, r);
       if (c != IoCode::kOk) return Status::error(c == IoCode::kTimeout ? "no answer" : "read failed");

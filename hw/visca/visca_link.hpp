@@ -37,6 +37,7 @@
 #include <string>
 
 #include "hw/transport/link_state.hpp"
+#include "hw/transport/reply_deadline.hpp"
 #include "hw/transport/transport.hpp"
 #include "hw/visca/visca_codec.hpp"
 #include "hw/visca/visca_ip.hpp"
@@ -112,7 +113,7 @@ class ViscaLink {
   Status startup();
   Status send(std::span<const std::uint8_t> packet, PayloadType ip_type, std::chrono::milliseconds timeout);
   /// The next reply before `deadline`: kOk, kTimeout, kClosed / kError.
-  IoCode receive(Clock::time_point deadline, Received& out);
+  IoCode receive(ReplyDeadline& deadline, Received& out);
   /// A completion or error for a socket that is not what the caller waits for.
   void settle(const Received& r);
   Status cancel(int socket, std::chrono::milliseconds timeout);

@@ -86,6 +86,35 @@ TEST(FastSyncRead, CorruptedStatusIsACrcErrorAndATimeout) {
   EXPECT_GE(bus.counters().crc_errors, 1u);
 }
 
+TEST(FastSyncRead, ABusLateForItsDeadlineStillDecodesTheBufferedStatus) {
+  // A zero timeout: the deadline has passed when the bus first looks, as for a loop thread
+  // descheduled between sending and reading. The status arrived in time (it is buffered), so
+  // it is decoded, not a timeout (hw/transport/reply_deadline.hpp). Before, this was the
+  // stress-ng flake of CorruptedStatusIsACrcErrorAndATimeout: no CRC error counted.
+  ScriptedTransport t({{kInstruction, kStatus}});
+  ASSERT_TRUE(t.open().ok());
+  Bus bus(t, std::chrono::microseconds{0});
+  std::array<std::uint8_t, 12> out{};
+  ASSERT_TRUE(bus.fast_sync_read(132, 4, kIds, out).ok()) << t.mismatch();
+  EXPECT_EQ(get_u32(&out[0]), 166u);
+  EXPECT_EQ(get_u32(&out[4]), 2079u);
+  EXPECT_EQ(get_u32(&out[8]), 1023u);
+  EXPECT_EQ(bus.counters().timeouts, 0u);
+}
+
+TEST(FastSyncRead, ABusLateForItsDeadlineStillCountsTheCorruptedStatus) {
+  Bytes bad = kStatus;
+  bad[12] ^= 0x01;
+  ScriptedTransport t({{kInstruction, bad}});
+  ASSERT_TRUE(t.open().ok());
+  Bus bus(t, std::chrono::microseconds{0});
+  std::array<std::uint8_t, 12> out{};
+  const Status s = bus.fast_sync_read(132, 4, kIds, out);
+  EXPECT_EQ(s.message, "dynamixel: status timeout");
+  EXPECT_EQ(bus.counters().crc_errors, 1u);
+  EXPECT_EQ(bus.counters().timeouts, 1u);
+}
+
 TEST(FastSyncRead, SimulatorAnswersTheExampleWithTheExamplesBytes) {
   devsim::DynamixelSimConfig sc;
   sc.ids = {3, 7, 4};
