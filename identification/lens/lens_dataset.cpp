@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "model/io/input_file.hpp"
+#include "model/config/input_limits.hpp"
 #include "model/config/yaml_config.hpp"
 #include "identification/csv_line.hpp"
 #include "identification/dataset_folder.hpp"
@@ -35,8 +36,9 @@ LensDataset read_lens_dataset(const std::string& directory) {
     LensDatasetRow row;
     row.line = r.line();
     const double camera = r.number("camera");
-    if (camera != std::floor(camera) || camera < 1) {
-      r.fail("camera", fmt::format("must be a camera number >= 1, got '{}'", r.field("camera")));
+    if (camera != std::floor(camera) || camera < 1 || camera > model::config::kMaxCameraNumber) {
+      r.fail("camera", fmt::format("must be a camera number in [1, {}], got '{}'", model::config::kMaxCameraNumber,
+                                   r.field("camera")));
     }
     row.camera = static_cast<int>(camera);
     row.depth = r.number("depth_m");

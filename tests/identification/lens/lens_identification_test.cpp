@@ -158,5 +158,18 @@ TEST(LensIdentification, MalformedRowsAndMissingDatasetYaml) {
   expect_failure_without_output(dir, dir + "/dataset.yaml: missing");
 }
 
+TEST(LensIdentification, ACameraNumberOutsideItsBoundIsNamed) {
+  // The fuzzer's finding (docs/fuzzing.md): a camera number of 87 digits overflowed the cast to
+  // int (undefined behaviour) instead of being refused.
+  const std::string dir = small_dataset("bad_camera");
+  const std::string huge(86, '9');
+  std::ofstream(dir + "/index.csv") << "camera,depth_m,image,kind\n" << huge << "0,0.4,a.png,point\n";
+  expect_failure_without_output(dir, dir + "/index.csv: line 2: column camera: must be a camera number in [1, 1000], got '" + huge + "0'");
+  std::ofstream(dir + "/index.csv") << "camera,depth_m,image,kind\n1001,0.4,a.png,point\n";
+  expect_failure_without_output(dir, dir + "/index.csv: line 2: column camera: must be a camera number in [1, 1000], got '1001'");
+  std::ofstream(dir + "/index.csv") << "camera,depth_m,image,kind\n0,0.4,a.png,point\n";
+  expect_failure_without_output(dir, dir + "/index.csv: line 2: column camera: must be a camera number in [1, 1000], got '0'");
+}
+
 }  // namespace
 }  // namespace saccade::identification::lens
