@@ -100,7 +100,6 @@ class ViscaLink {
   [[nodiscard]] const std::string& last_error() const { return last_error_; }
 
  private:
-  using Clock = std::chrono::steady_clock;
   struct Socket {
     Job job = Job::kNone;
     std::uint32_t sequence = 0;
