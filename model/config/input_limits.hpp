@@ -33,7 +33,7 @@ inline constexpr int kMaxLtiOrder = 40;
 /// linearised loop, so this bounds its size too.
 inline constexpr int kMaxDelaySamples = 100;
 /// A camera's number in a dataset index (lens datasets: `camera`); heads have a handful, the
-/// bound keeps the number an int (fuzzing: 1e86 overflowed the cast).
+/// bound keeps the number an int (fuzzing: an 87-digit number overflowed the cast).
 inline constexpr int kMaxCameraNumber = 1'000;
 /// Monte Carlo samples of one verification run.
 inline constexpr int kMaxMonteCarloSamples = 1'000'000;
