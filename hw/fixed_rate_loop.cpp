@@ -352,11 +352,20 @@ LoopResult FixedRateLoop::run_slots(long long max_slots, bool resuming) {
   // A resumed run keeps the first run's time base: its first slot is the first after the last
   // executed one whose deadline has not passed, so t_k stays k T of the same clock.
   const Nanoseconds now = clock_.now();
-  if (!resuming) t0_ = now;
+  if (!resuming) {
+    t0_ = now;
+    if (requested_t0_) {
+      // A requested base that has passed moves on by whole periods: its phase is the point.
+      t0_ = *requested_t0_;
+      if (t0_ < now) t0_ += ((now - t0_).count() + period_ns_.count() - 1) / period_ns_.count() * period_ns_;
+      requested_t0_.reset();
+    }
+  }
   const Nanoseconds t0 = t0_;
   long long k = 0;
   if (resuming) k = std::max<long long>(last_slot_ + 1, (now - t0).count() / period_ns_.count() + 1);
-  watchdog_->arm(now);
+  // Armed from the first deadline: waiting for a base set ahead is no stall.
+  watchdog_->arm(resuming ? now : t0);
 
   // ---- real-time path: no allocation, no exceptions below this line until the loop ends ----
   Fault fault;

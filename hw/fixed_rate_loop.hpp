@@ -1,7 +1,8 @@
 // The fixed-rate loop: ros2_control's read / update / write cycle over the discrete part of a
 // Diagram, against LoopDevices, on absolute deadlines of an injected Clock.
 //
-// Cycle for slot k (deadline D_k = t0 + k T in integer ns, nominal instant t_k = k T in s):
+// Cycle for slot k (deadline D_k = t0 + k T in integer ns, nominal instant t_k = k T in s; t0 is
+// the instant run() starts, or the base set by start_next_run_at()):
 //
 //   sleep_until(D_k); w = now()
 //   stop flag set?  -> stop (kStopRequested);   watchdog tripped? -> safe stop (kWatchdog)
@@ -47,6 +48,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -148,6 +150,11 @@ class FixedRateLoop {
   /// reset_fault()); the diagram's state is kept. @throws std::logic_error before a run that
   /// executed a cycle, or with a device not active.
   LoopResult resume(long long max_slots);
+  /// Puts the next run()'s time base (slot 0's deadline) at `t0` instead of the instant run()
+  /// starts; a `t0` that has passed by then moves on by whole periods to the first deadline
+  /// ahead, so its phase is kept (hw/run/frame_alignment.hpp: reads just after the cameras'
+  /// frames). Applies to one run(); resume() keeps that run's base.
+  void start_next_run_at(Nanoseconds t0) { requested_t0_ = t0; }
   /// Asks run() to stop at its next cycle boundary. Any thread; async-signal-safe.
   void request_stop() noexcept { stop_requested_.store(true); }
 
@@ -208,6 +215,7 @@ class FixedRateLoop {
 
   bool configured_ = false;
   Nanoseconds t0_{0};        // the time base of run() (kept by resume())
+  std::optional<Nanoseconds> requested_t0_;  // start_next_run_at(), for the next run()
   long long last_slot_ = -1;  // the last executed slot
   std::unique_ptr<model::DiagramContext> ctx_;
   model::DiscreteStepper stepper_;

@@ -20,7 +20,7 @@ bool CameraSetConfig::any_simulated() const {
 }
 
 CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, const std::vector<std::string>& names,
-                                       const std::string& why) {
+                                       const std::string& why, double loop_period) {
   CameraSetConfig out;
   for (const model::config::ConfigNode& c : root.children("cameras")) {
     const auto uri = c.get<std::string>("uri");
@@ -51,6 +51,12 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
     const double timeout = s->get_or<double>("first_frame_timeout_s", 2.0);
     if (!(timeout >= 0.0)) s->fail("first_frame_timeout_s", "must be >= 0");
     out.options.first_frame_timeout = std::chrono::milliseconds(std::llround(timeout * 1e3));
+    // Below one period: the reads sit that long after the frames (a whole period more is the
+    // same phase, one frame older).
+    if (s->has("align_s")) out.align_s = s->get_in<double>("align_s", 0.0, loop_period);
+    if (out.align_s && *out.align_s >= loop_period) {
+      s->fail("align_s", fmt::format("must be below the loop period {:.6g} s, got {:.6g}", loop_period, *out.align_s));
+    }
   }
   return out;
 }
@@ -61,10 +67,12 @@ nlohmann::json camera_uri_figures(const CameraSetConfig& config) {
   return uris;
 }
 
-nlohmann::json camera_set_figures(const camera::FrameSet& set) {
+nlohmann::json camera_set_figures(const camera::FrameSet& set, std::optional<double> align_s, bool aligned) {
   return {{"reads", set.cycles()},
           {"reads_with_stale_frames", set.stale_cycles()},
-          {"worst_skew_s", to_seconds(set.worst_skew())}};
+          {"worst_skew_s", to_seconds(set.worst_skew())},
+          {"align_s", align_s ? nlohmann::json(*align_s) : nlohmann::json(nullptr)},
+          {"aligned", aligned}};
 }
 
 nlohmann::json sim_render_figures(const camera::CameraSetDevice& cameras) {

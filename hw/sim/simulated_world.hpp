@@ -4,9 +4,15 @@
 // Shared by every simulated camera of a run (and their render threads): immutable after
 // construction except the epoch, which is atomic; the providers are thread-safe by contract.
 //
-// Time: the scene's trajectories are evaluated at scene time s = (t - epoch) [s] for a clock
-// time t [ns] (the TimeSource the cameras stamp frames with, i.e. the loop's clock); a run
-// sets the epoch when it starts, so its trajectories start at s = 0.
+// Time: the scene's trajectories are evaluated at scene time s = max(t - epoch, 0) [s] for a
+// clock time t [ns] (the TimeSource the cameras stamp frames with, i.e. the loop's clock): the
+// scene stands at its start until the epoch. A run builds its world with the epoch kNotStarted
+// and sets it when its loop starts, so whatever the cameras render while the drivers and the
+// cameras start up shows the scene at s = 0, and its trajectories start with the loop. (Built
+// with the epoch at the build instant, the Oike run's cameras rendered the pendulum swinging
+// during start-up; the camera set's first frame, read by cycle 0 when a camera had no newer
+// one, showed the doll up to 10 px from where the next frame, after the epoch was reset, put it
+// back, and the trackers started on that jump: docs/oike-hardware-run.md.)
 #pragma once
 
 #include <atomic>
@@ -62,8 +68,13 @@ class SimulatedWorld {
   [[nodiscard]] std::string camera_names() const;
   [[nodiscard]] const std::shared_ptr<const model::scene::SceneRenderer>& renderer() const { return renderer_; }
 
-  /// Scene time of clock time t: (t - epoch) in s.
-  [[nodiscard]] double scene_time(Nanoseconds t) const { return to_seconds(t - Nanoseconds{epoch_.load()}); }
+  /// An epoch no clock reaches: the scene stands at s = 0 until set_epoch().
+  static constexpr Nanoseconds kNotStarted = Nanoseconds::max();
+  /// Scene time of clock time t: max(t - epoch, 0) in s.
+  [[nodiscard]] double scene_time(Nanoseconds t) const {
+    const Nanoseconds epoch{epoch_.load()};
+    return t <= epoch ? 0.0 : to_seconds(t - epoch);
+  }
   [[nodiscard]] Nanoseconds epoch() const { return Nanoseconds{epoch_.load()}; }
   /// Moves the scene's time origin (any thread).
   void set_epoch(Nanoseconds epoch) const { epoch_.store(epoch.count()); }

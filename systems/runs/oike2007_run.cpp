@@ -80,6 +80,7 @@
 #include "systems/oike2007/oike_live_view.hpp"
 #include "systems/oike2007/oike_system.hpp"
 #include "hw/run/camera_set_config.hpp"
+#include "hw/run/frame_alignment.hpp"
 #include "systems/runs/loop_run.hpp"
 #include "hw/run/link_figures.hpp"
 #include "hw/run/live_loop_progress.hpp"
@@ -212,6 +213,21 @@ class OikeCycleLog final : public hw::CycleObserver {
   std::atomic<bool> lost_{false};
 };
 
+/// summary.json's camera_set.frame_age_s: per camera the mean and largest age of the frame each
+/// cycle read (its deadline minus the frame's stamp), the figure frame alignment sets.
+nlohmann::json frame_age_figures(const std::vector<OikeCycleLog::Row>& rows) {
+  nlohmann::json out = nlohmann::json::object();
+  for (size_t i = 0; i < 2; ++i) {
+    double sum = 0.0, worst = 0.0;
+    for (const auto& r : rows) {
+      sum += r.frame_age[i];
+      worst = std::max(worst, r.frame_age[i]);
+    }
+    out[i == 0 ? "left" : "right"] = {{"mean", rows.empty() ? 0.0 : sum / static_cast<double>(rows.size())}, {"max", worst}};
+  }
+  return out;
+}
+
 /// The loop clock's time at the cycle's read [s] (state "now"), on the time base of the
 /// cameras' frame stamps, so a block can tell how old this cycle's frames are.
 class LoopClockDevice final : public hw::LoopDevice {
@@ -260,7 +276,7 @@ class Oike2007Run final : public LoopRun {
       root.child("loop").fail("period", fmt::format("must be the frame period 1 / frame_rate = {:.17g} s (got {:.17g} s)",
                                                     frame_period, loop_.period));
     }
-    camera_set_ = hw::read_camera_set_config(root, {"left", "right"}, "Oike et al.'s two FV-PTZ cameras");
+    camera_set_ = hw::read_camera_set_config(root, {"left", "right"}, "Oike et al.'s two FV-PTZ cameras", loop_.period);
     {
       std::vector<std::string> names, uris;
       for (const auto& c : camera_set_.cameras) {
@@ -393,7 +409,7 @@ class Oike2007Run final : public LoopRun {
         place_simulated_unit(*sim_unit, static_cast<int>(i));
         platforms[kUnit[i]] = sim_unit->true_angles();
       }
-      world = build_simulated_world(*world_, platforms, seconds + 1.0, clock.now(), lenses);
+      world = build_simulated_world(*world_, platforms, seconds + 1.0, hw::sim::SimulatedWorld::kNotStarted, lenses);
     }
     hw::camera::CameraSetOptions camera_options = camera_set_.options;
     // Lockstep: the clock's settle at the first instant waits for every first frame.
@@ -420,11 +436,13 @@ class Oike2007Run final : public LoopRun {
              fmt::format(" | {} R_l {:.2f} R_r {:.2f} w {:.2f} | {}", log.lost() ? "LOST    " : "tracking",
                          log.reliability(0), log.reliability(1), log.weight(), safety::to_string(supervisor.state()));
     });
-    // The scene starts with the loop. Until then the world shows scene time < 0: Oike et al.'s
-    // pendulum is held at its release pose (PendulumTrajectory clamps t < 0), which is where the
-    // units were pointed and the boxes derived, however long the drivers and the cameras' first
-    // renders took to start.
-    if (world) world->set_epoch(clock.now());
+    // The scene starts with the loop (the world was built not started: hw/sim/simulated_world.hpp).
+    // Until then it stands at scene time 0: Oike et al.'s pendulum at its release pose, where
+    // the units were pointed and the boxes derived, however long the drivers and the cameras'
+    // first renders took to start. With camera_set.align_s the loop starts on the cameras'
+    // frames (hw/run/frame_alignment.hpp).
+    const hw::LoopStart start = hw::start_on_frames(supervised.loop(), *cams, camera_set_.align_s, clock_, clock);
+    if (world) world->set_epoch(start.t0);
     std::optional<Fig12Log> fig12;
     if (world && zoom_focus_) fig12.emplace(log.rows().capacity(), system_, world);
     TeeObserver observers(log, fig12 ? &*fig12 : nullptr);
@@ -471,7 +489,8 @@ class Oike2007Run final : public LoopRun {
                                       {"lost_at_end", previous_lost != 0.0},
                                       {"state_at_end", previous_lost != 0.0 ? "LOST" : "tracking"}};
     summary.figures["run_log_records"] = supervised.run_log_records();
-    summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set());
+    summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set(), camera_set_.align_s, start.aligned);
+    summary.figures["camera_set"]["frame_age_s"] = frame_age_figures(log.rows());
     if (auto rendering = hw::sim_render_figures(*cams); !rendering.is_null()) summary.figures["rendering"] = std::move(rendering);
     summary.figures["supervisor"] = supervised.supervisor_figures();
     summary.figures["links"] = hw::link_figures(devices);

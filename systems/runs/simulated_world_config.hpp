@@ -96,7 +96,8 @@ void check_run_imperfections(const model::config::ConfigNode& root, const model:
                              const RunDrive& drive = {});
 
 /// Loads the paper config and builds the world. `duration` [s] bounds tabulated trajectories
-/// (Oike et al.'s pendulum); `epoch` is the clock time at which scene time is 0.
+/// (Oike et al.'s pendulum); `epoch` is the clock time at which scene time starts from 0
+/// (SimulatedWorld::kNotStarted: not yet, the run sets it when its loop starts).
 /// @throws model::config::ConfigError naming the paper config's file and key;
 /// std::invalid_argument naming the world camera for an unknown paper camera or platform.
 /// A camera with a `lens` renders with that simulated lens's positions through the world's

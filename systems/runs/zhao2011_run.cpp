@@ -54,6 +54,7 @@
 #include "hw/safety/halt_guard.hpp"
 #include "hw/safety/safety_supervisor.hpp"
 #include "hw/run/camera_set_config.hpp"
+#include "hw/run/frame_alignment.hpp"
 #include "systems/runs/loop_run.hpp"
 #include "hw/run/live_loop_progress.hpp"
 #include "systems/runs/run_kinds.hpp"
@@ -212,7 +213,7 @@ class Zhao2011Run final : public LoopRun {
                               {root.optional_child("world").has_value(), "there is no `world:` section (a real servo's play is its own)"});
     }
     const std::vector<std::string> camera_names(zhao2011::kCameraNames.begin(), zhao2011::kCameraNames.end());
-    camera_set_ = hw::read_camera_set_config(root, camera_names, "Zhao et al.'s four heads");
+    camera_set_ = hw::read_camera_set_config(root, camera_names, "Zhao et al.'s four heads", loop_.period);
     {
       std::vector<std::string> names, uris;
       for (const auto& c : camera_set_.cameras) {
@@ -280,7 +281,7 @@ class Zhao2011Run final : public LoopRun {
       auto* sim_unit = dynamic_cast<hw::devsim::DevsimPanTilt*>(&unit->unit());
       if (!sim_unit) throw std::runtime_error("zhao2011: sim: cameras need a devsim+ pan-tilt unit");
       place_simulated_head(*sim_unit);
-      world = build_simulated_world(*world_, {{kPanTiltDevice, sim_unit->true_angles()}}, seconds + 1.0, clock.now());
+      world = build_simulated_world(*world_, {{kPanTiltDevice, sim_unit->true_angles()}}, seconds + 1.0, hw::sim::SimulatedWorld::kNotStarted);
     }
     hw::camera::CameraSetOptions camera_options = camera_set_.options;
     // Lockstep: the clock's settle at the first instant waits for every first frame.
@@ -306,7 +307,10 @@ class Zhao2011Run final : public LoopRun {
                                      : std::string("searching        "),
                          1e3 * log.skew(), safety::to_string(supervisor.state()));
     });
-    if (world) world->set_epoch(clock.now());  // the scene starts with the loop
+    // The scene starts with the loop (built not started, it stands at scene time 0 until then),
+    // on the cameras' frames with camera_set.align_s.
+    const hw::LoopStart start = hw::start_on_frames(supervised.loop(), *cams, camera_set_.align_s, clock_, clock);
+    if (world) world->set_epoch(start.t0);
     const hw::LoopResult result = supervised.run_for(seconds, both);
     status.stop();
 
@@ -341,7 +345,7 @@ class Zhao2011Run final : public LoopRun {
                                       {"lost_events", lost_events},
                                       {"state_at_end", previous_lost != 0.0 ? "LOST" : "tracking"}};
     summary.figures["run_log_records"] = supervised.run_log_records();
-    summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set());
+    summary.figures["camera_set"] = hw::camera_set_figures(cams->frame_set(), camera_set_.align_s, start.aligned);
     if (auto rendering = hw::sim_render_figures(*cams); !rendering.is_null()) summary.figures["rendering"] = std::move(rendering);
     summary.figures["supervisor"] = supervised.supervisor_figures();
     if (world && truth_) {

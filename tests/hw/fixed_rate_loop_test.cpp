@@ -575,3 +575,95 @@ TEST(FixedRateLoopResume, ContinuesOnTheSameTimeBaseAfterAResetDevice) {
 
 }  // namespace
 }  // namespace saccade::hw
+
+namespace saccade::hw {
+namespace {
+
+// Records each executed cycle's deadline.
+class DeadlineRecorder final : public CycleObserver {
+ public:
+  std::vector<Nanoseconds> deadlines;
+  void on_cycle(const CycleRecord& r, const model::DiagramContext&, const std::vector<LoopDevice*>&) noexcept override {
+    deadlines.push_back(r.deadline);
+  }
+};
+
+TEST(FixedRateLoopStart, ARequestedTimeBaseAheadIsSlotZerosDeadline) {
+  // T = 10 ms, the clock at 100 ms, the base requested at 103.7 ms: deadlines 103.7, 113.7,
+  // 123.7 ms; the blocks still see t_k = k T.
+  const double T = 0.01;
+  FakeClock clock(100ms);
+  auto dev = probe_device();
+  FixedRateLoop loop(probe_diagram({T, 0.0}), {dev.get()}, clock, config_for(T));
+  DeadlineRecorder rec;
+  loop.set_observer(&rec);
+  loop.configure();
+  loop.activate();
+  loop.start_next_run_at(103'700us);
+  ASSERT_EQ(loop.run(3).reason, StopReason::kCompleted);
+  ASSERT_EQ(rec.deadlines.size(), 3u);
+  EXPECT_EQ(rec.deadlines[0], 103'700us);
+  EXPECT_EQ(rec.deadlines[1], 113'700us);
+  EXPECT_EQ(rec.deadlines[2], 123'700us);
+  EXPECT_NEAR(dev->commands_seen[0][2], 0.02, 1e-15);
+}
+
+TEST(FixedRateLoopStart, APassedTimeBaseMovesOnByWholePeriodsAndKeepsItsPhase) {
+  // The base requested at 72.5 ms with the clock at 100 ms: the first deadline ahead on that
+  // phase is 72.5 + 3 x 10 = 102.5 ms. A base exactly at now is now. The next run() without a
+  // request starts at its own now again.
+  const double T = 0.01;
+  FakeClock clock(100ms);
+  auto dev = probe_device();
+  FixedRateLoop loop(probe_diagram({T, 0.0}), {dev.get()}, clock, config_for(T));
+  DeadlineRecorder rec;
+  loop.set_observer(&rec);
+  loop.configure();
+  loop.activate();
+  loop.start_next_run_at(72'500us);
+  ASSERT_EQ(loop.run(2).reason, StopReason::kCompleted);
+  ASSERT_EQ(rec.deadlines.size(), 2u);
+  EXPECT_EQ(rec.deadlines[0], 102'500us);
+  EXPECT_EQ(rec.deadlines[1], 112'500us);
+
+  rec.deadlines.clear();
+  loop.activate();
+  const Nanoseconds now = clock.now();
+  loop.start_next_run_at(now);
+  ASSERT_EQ(loop.run(1).reason, StopReason::kCompleted);
+  ASSERT_EQ(rec.deadlines.size(), 1u);
+  EXPECT_EQ(rec.deadlines[0], now);
+
+  rec.deadlines.clear();
+  loop.activate();
+  clock.advance(1'234us);
+  const Nanoseconds later = clock.now();
+  ASSERT_EQ(loop.run(1).reason, StopReason::kCompleted);
+  ASSERT_EQ(rec.deadlines.size(), 1u);
+  EXPECT_EQ(rec.deadlines[0], later) << "a request applies to one run";
+}
+
+TEST(FixedRateLoopStart, TheWatchdogDoesNotTripWhileTheLoopWaitsForABaseAhead) {
+  // Watchdog timeout 50 ms, the base 80 ms ahead of run()'s start (100 -> 180 ms): a check
+  // during slot 0's read, at 180 ms, would find 80 ms since an arming at 100 ms and trip; armed
+  // from the base it finds 0.
+  const double T = 0.01;
+  FakeClock clock(100ms);
+  auto dev = probe_device();
+  LoopConfig c = config_for(T);
+  c.watchdog_timeout = 0.05;
+  FixedRateLoop loop(probe_diagram({T, 0.0}), {dev.get()}, clock, c);
+  dev->hook = [&](long long n) {
+    if (n == 0) {
+      EXPECT_EQ(clock.now(), 180ms);
+      EXPECT_FALSE(loop.watchdog().check(clock.now()));
+    }
+  };
+  loop.configure();
+  loop.activate();
+  loop.start_next_run_at(180ms);
+  EXPECT_EQ(loop.run(2).reason, StopReason::kCompleted);
+}
+
+}  // namespace
+}  // namespace saccade::hw

@@ -342,6 +342,42 @@ TEST(SimulatedWorld, AGainsInputNeedsTheCamerasAutoExposure) {
                std::invalid_argument);
 }
 
+// A world built not started stands at scene time 0 until its epoch, whatever the clock shows:
+// a sphere moving at 0.2 m/s in x (40 px/s at 1 m through fx 200 px) renders at its start
+// position at clock time 10 s, and after set_epoch(10 s) at the position of 0.5 s of motion
+// at clock time 10.5 s (20 px to the right).
+TEST(SimulatedWorld, AWorldNotStartedShowsTheScenesStartUntilItsEpoch) {
+  auto sc = std::make_shared<scene::Scene>();
+  sc->targets.push_back({scene::EllipsoidTarget({0.02, 0.02, 0.02}, scene::TargetPattern::kSolid, {0, 0, 1}, 1.0),
+                         std::make_shared<scene::LinearTrajectory>(kTarget, Eigen::Vector3d(0.2, 0.0, 0.0))});
+  scene::RenderSettings rs;
+  rs.defocus = false;
+  rs.motion_blur = false;
+  auto world = std::make_shared<SimulatedWorld>(std::make_shared<scene::SceneRenderer>(sc, rs),
+                                                std::vector<SimCamera>{{"cam1", one_camera_head(), render_settings(),
+                                                                        std::make_shared<FixedAngles>()}},
+                                                SimulatedWorld::kNotStarted);
+  EXPECT_EQ(world->scene_time(Nanoseconds{0}), 0.0);
+  EXPECT_EQ(world->scene_time(10s), 0.0);
+  FakeClock clock(10s);
+  SimFrameSource src("cam1", world, "cam1", clock);
+  ASSERT_TRUE(src.configure().ok());
+  ASSERT_TRUE(src.activate().ok());
+  ASSERT_TRUE(wait_rendered(src, 0));
+  camera::Frame f;
+  ASSERT_TRUE(src.read(f).ok());
+  EXPECT_NEAR(centroid(f.image).x(), expected_pixel(0.0).x(), 0.1) << "the sphere at its start, not 10 s on";
+  world->set_epoch(10s);
+  EXPECT_EQ(world->scene_time(9s), 0.0) << "before the epoch: the start";
+  EXPECT_DOUBLE_EQ(world->scene_time(10'500ms), 0.5);
+  clock.advance(500ms);
+  ASSERT_TRUE(wait_rendered(src, 50));
+  ASSERT_TRUE(src.read(f).ok());
+  EXPECT_EQ(f.sequence, 50u);
+  EXPECT_NEAR(centroid(f.image).x(), expected_pixel(0.0).x() + 200.0 * 0.2 * 0.5, 0.3);
+  EXPECT_TRUE(src.deactivate().ok());
+}
+
 TEST(SimFrameSource, UnknownCameraIsNamedAtConfigure) {
   FakeClock clock;
   SimFrameSource src("cam9", world_with(std::make_shared<FixedAngles>()), "cam9", clock);

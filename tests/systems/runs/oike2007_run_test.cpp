@@ -104,6 +104,7 @@ TEST(Oike2007Run, WallClockSimulatedRunCompletesAndStartsOnTheTarget) {
   const auto summary = nlohmann::json::parse(testing::read_text(dir / "summary.json"));
   EXPECT_EQ(summary["stop_reason"], "completed") << summary.dump();
   EXPECT_EQ(summary["run_log_records"].get<long long>(), summary["cycles"].get<long long>());
+  EXPECT_EQ(summary["camera_set"]["aligned"], true) << "the shipped align_s applies on the wall clock";
   const auto doc = model::config::ConfigDocument::load_file(kSrc + "/configs/oike2007/pendulum.yaml");
   const auto scene = oike2007::OikeScene::from_yaml(doc.root().child("scene"), 5.0);
   const double f_px = 0.012 / 7.4e-6, cx = 319.5, cy = 239.5;
@@ -137,6 +138,13 @@ TEST(Oike2007Run, SimulatedRunStartsOnTheTargetAndKeepsItInViewThroughTheRelease
   EXPECT_NEAR(held, 2.0, 1.0 / 30.0 + 1e-9) << summary.dump();
   EXPECT_EQ(nlohmann::json::parse(testing::read_text(dir / "loop_stats.json"))["device_errors"], 0);
   EXPECT_EQ(summary["camera_set"]["reads_with_stale_frames"], 0) << "every frame fresh in lockstep";
+  // The shipped camera_set.align_s is for the wall clock: in lockstep every frame read is the
+  // one due at the cycle's own instant, 0 s old.
+  EXPECT_EQ(summary["camera_set"]["align_s"], 0.015);
+  EXPECT_EQ(summary["camera_set"]["aligned"], false);
+  for (const char* side : {"left", "right"}) {
+    EXPECT_EQ(summary["camera_set"]["frame_age_s"][side]["max"].get<double>(), 0.0) << side;
+  }
 
   // The ground truth: the pendulum of configs/oike2007/pendulum.yaml at the logged scene time.
   // Values by hand from that file: baseline 0.30 m, f0 = 12 mm, pitch 7.4 um, 640 x 480.
@@ -281,6 +289,10 @@ TEST(Oike2007Run, ConfigErrorsNameTheKeyAndFile) {
              "simulated unit");
   expect_key(std::regex_replace(sim, std::regex("accel=10"), "accel=-1"), "pan_tilt.left", "'accel' must be a positive number");
   expect_key(std::regex_replace(sim, std::regex("name: right, uri"), "name: middle, uri"), "cameras", "exactly left and right");
+  // camera_set.align_s lies in [0, the loop period 1/30 s).
+  expect_key(std::regex_replace(sim, std::regex("align_s: 0.015"), "align_s: -0.001"), "camera_set.align_s", "must be in [0, 0.0333");
+  expect_key(std::regex_replace(sim, std::regex("align_s: 0.015"), "align_s: 0.03333333333333333"), "camera_set.align_s",
+             "must be below the loop period 0.0333333 s");
   std::filesystem::remove_all(dir);
 }
 

@@ -20,6 +20,8 @@ camera_set:
   policy: reuse_last
   max_stale_cycles: 0
   first_frame_timeout_s: 10.0
+  align_s: 0.015                           # wall clock: read 15 ms after the frames' stamps, time
+                                           # to render them (docs/fixed-rate-loop.md, Frame alignment)
 pan_tilt:                                  # accel: PA/TA programmed at start-up [rad/s^2] =
   left: "devsim+ptu:?accel=10"             # safety.*.max_acceleration_rad_s2, so the unit follows
   right: "devsim+ptu:?accel=10"            # every supervised command (factory 1.8 rad/s^2 lags it)
