@@ -588,38 +588,39 @@ class DeadlineRecorder final : public CycleObserver {
   }
 };
 
+// A 10 ms probe loop on a fake clock at 100 ms, configured and active, recording deadlines.
+struct StartRig {
+  static constexpr double T = 0.01;
+  FakeClock clock{100ms};
+  std::unique_ptr<ProbeDevice> dev = probe_device();
+  FixedRateLoop loop{probe_diagram({T, 0.0}), {dev.get()}, clock, config_for(T)};
+  DeadlineRecorder rec;
+  StartRig() {
+    loop.set_observer(&rec);
+    loop.configure();
+    loop.activate();
+  }
+};
+
 TEST(FixedRateLoopStart, ARequestedTimeBaseAheadIsSlotZerosDeadline) {
   // T = 10 ms, the clock at 100 ms, the base requested at 103.7 ms: deadlines 103.7, 113.7,
   // 123.7 ms; the blocks still see t_k = k T.
-  const double T = 0.01;
-  FakeClock clock(100ms);
-  auto dev = probe_device();
-  FixedRateLoop loop(probe_diagram({T, 0.0}), {dev.get()}, clock, config_for(T));
-  DeadlineRecorder rec;
-  loop.set_observer(&rec);
-  loop.configure();
-  loop.activate();
-  loop.start_next_run_at(103'700us);
-  ASSERT_EQ(loop.run(3).reason, StopReason::kCompleted);
-  ASSERT_EQ(rec.deadlines.size(), 3u);
-  EXPECT_EQ(rec.deadlines[0], 103'700us);
-  EXPECT_EQ(rec.deadlines[1], 113'700us);
-  EXPECT_EQ(rec.deadlines[2], 123'700us);
-  EXPECT_NEAR(dev->commands_seen[0][2], 0.02, 1e-15);
+  StartRig rig;
+  rig.loop.start_next_run_at(103'700us);
+  ASSERT_EQ(rig.loop.run(3).reason, StopReason::kCompleted);
+  ASSERT_EQ(rig.rec.deadlines.size(), 3u);
+  EXPECT_EQ(rig.rec.deadlines[0], 103'700us);
+  EXPECT_EQ(rig.rec.deadlines[1], 113'700us);
+  EXPECT_EQ(rig.rec.deadlines[2], 123'700us);
+  EXPECT_NEAR(rig.dev->commands_seen[0][2], 0.02, 1e-15);
 }
 
 TEST(FixedRateLoopStart, APassedTimeBaseMovesOnByWholePeriodsAndKeepsItsPhase) {
   // The base requested at 72.5 ms with the clock at 100 ms: the first deadline ahead on that
   // phase is 72.5 + 3 x 10 = 102.5 ms. A base exactly at now is now. The next run() without a
   // request starts at its own now again.
-  const double T = 0.01;
-  FakeClock clock(100ms);
-  auto dev = probe_device();
-  FixedRateLoop loop(probe_diagram({T, 0.0}), {dev.get()}, clock, config_for(T));
-  DeadlineRecorder rec;
-  loop.set_observer(&rec);
-  loop.configure();
-  loop.activate();
+  StartRig rig;
+  auto& [clock, dev, loop, rec] = rig;
   loop.start_next_run_at(72'500us);
   ASSERT_EQ(loop.run(2).reason, StopReason::kCompleted);
   ASSERT_EQ(rec.deadlines.size(), 2u);
