@@ -19,6 +19,14 @@ long uri_long(std::string_view uri, std::string_view key, std::string_view v) {
   return out;
 }
 
+std::chrono::milliseconds uri_timeout_ms(std::string_view uri, std::string_view key, std::string_view v) {
+  const long ms = uri_long(uri, key, v);
+  if (ms < 1 || ms > kMaxUriTimeoutMs) {
+    uri_error(uri, "'" + std::string(key) + "' must be 1.." + std::to_string(kMaxUriTimeoutMs) + " ms, got " + std::string(v));
+  }
+  return std::chrono::milliseconds(ms);
+}
+
 std::map<std::string, std::string> split_uri_query(std::string_view uri, std::string_view& rest) {
   std::map<std::string, std::string> q;
   const auto qm = rest.find('?');

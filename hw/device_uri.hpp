@@ -3,6 +3,7 @@
 // split into a map the reader takes keys from, so whatever is left is an unknown key.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <string>
 #include <string_view>
@@ -13,6 +14,13 @@ namespace saccade::hw::internal {
 [[noreturn]] void uri_error(std::string_view uri, const std::string& what);
 /// The whole of `v` as an integer. @throws std::invalid_argument naming `key`.
 long uri_long(std::string_view uri, std::string_view key, std::string_view v);
+/// The longest reply timeout a device URI takes (`timeout_ms`): a minute. A reply later than
+/// that is a dead link; the bound also keeps the value clear of overflow in the drivers'
+/// microsecond and nanosecond clocks (a fuzzer found `timeout_ms=14750226666666666`).
+inline constexpr long kMaxUriTimeoutMs = 60000;
+/// The whole of `v` as a reply timeout in whole milliseconds, in [1, kMaxUriTimeoutMs].
+/// @throws std::invalid_argument naming `key` and the bound.
+std::chrono::milliseconds uri_timeout_ms(std::string_view uri, std::string_view key, std::string_view v);
 /// Splits `rest` (the URI after its scheme) at '?' into the part before it (returned through
 /// `rest`) and the query's key -> value map. @throws std::invalid_argument for an item without '='.
 std::map<std::string, std::string> split_uri_query(std::string_view uri, std::string_view& rest);

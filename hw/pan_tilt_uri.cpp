@@ -166,7 +166,7 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
     ptu::PtuConfig c;
     c.name = std::string(name);
     if (!mode.empty()) c.mode = to_mode(uri, mode);
-    if (!timeout.empty()) c.command_timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
+    if (!timeout.empty()) c.command_timeout = internal::uri_timeout_ms(uri, "timeout_ms", timeout);
     c.command_timeout = defaults.floored(c.command_timeout);
     const std::string accel = take("accel");
     if (!accel.empty()) c.acceleration_rad_s2 = to_positive_double(uri, "accel", accel);
@@ -196,7 +196,7 @@ std::unique_ptr<PanTiltDevice> make_driver(std::string_view uri, std::string_vie
       c.rate_limit = std::max(host_limits->pan_rate_max, host_limits->tilt_rate_max);
     }
     if (!mode.empty()) c.mode = to_mode(uri, mode);
-    if (!timeout.empty()) c.timeout = std::chrono::milliseconds(to_long(uri, "timeout_ms", timeout));
+    if (!timeout.empty()) c.timeout = internal::uri_timeout_ms(uri, "timeout_ms", timeout);
     c.timeout = defaults.floored(c.timeout);
     const std::string baud = take("baud");
     const std::string ids = take("ids");

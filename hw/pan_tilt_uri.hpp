@@ -11,7 +11,7 @@
 // devsim+ forms also take the simulator's link-fault keys (drop_every, corrupt_every,
 // disconnect_every_s, disconnect_phase_s, reconnect_after_s, quiet_replies, fault_seed;
 // hw/devsim/link_fault_schedule.hpp), for soak runs (bench/soak.sh, docs/soak.md).
-// Optional keys: mode=velocity|position, timeout_ms=<per reply>, for ptu accel=<rad/s^2>
+// Optional keys: mode=velocity|position, timeout_ms=<per reply, 1..60000>, for ptu accel=<rad/s^2>
 // (the acceleration PA/TA programmed at start-up and read back), and for dynamixel
 // watchdog_ms=<multiple of 20> and fast_sync_read=auto|on|off (auto: Fast Sync Read when both
 // servos' model number and firmware support it). Defaults: PTU 38400 baud, Dynamixel 57600 baud (factory),

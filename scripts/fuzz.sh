@@ -9,7 +9,9 @@
 # new corpus entries go to build-fuzz/corpus/<target>/ (the shipped seeds are not modified), a
 # crashing, leaking or hanging input to build-fuzz/artifacts/<target>/. Exit status 1 if any
 # target found something. FUZZ_JOBS=N runs N targets at once (default 1); FUZZ_NICE=N runs
-# them under nice -n N (default 10).
+# them under nice -n N (default 10). FUZZ_SEED=N fixes libFuzzer's mutation seed (default: a
+# new one each run); the test command's fuzz stage uses FUZZ_SEED=1, so what it runs is the
+# same sequence on every CI run and a landing does not depend on a lucky mutation.
 set -euo pipefail
 # Exit codes: 0 no finding, 1 a finding, 3 the fuzz build could not be configured or built.
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -49,7 +51,7 @@ run_one() {
   # longer than 30 s is a hang; -rss_limit_mb: memory growth past 2 GB is a finding.
   TMPDIR=$scratch ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     nice -n "${FUZZ_NICE:-10}" "build-fuzz/tests/fuzz/$target" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" "tests/fuzz/corpus/$name" > "$log" 2>&1 || status=$?
+    -print_final_stats=1 ${FUZZ_SEED:+-seed="$FUZZ_SEED"} -artifact_prefix="$artifacts/" "$corpus" "tests/fuzz/corpus/$name" > "$log" 2>&1 || status=$?
   rm -rf "$scratch"
   local execs
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

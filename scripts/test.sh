@@ -89,7 +89,7 @@ if [ -f scripts/fuzz.sh ] && [ "${SACCADE_SKIP_FUZZ:-0}" != "1" ]; then
     echo "saccade test: fuzz stage skipped: $(left) s of the budget left"
   else
     fuzz_status=0
-    timeout $(( $(left) - 60 )) bash scripts/fuzz.sh 20 > build-fuzz.log 2>&1 || fuzz_status=$?
+    FUZZ_SEED=1 timeout $(( $(left) - 60 )) bash scripts/fuzz.sh 20 > build-fuzz.log 2>&1 || fuzz_status=$?
     if [ "$fuzz_status" -eq 0 ]; then
       echo "saccade test: fuzz stage: $(grep -c '^fuzz .*no finding' build-fuzz.log || true) targets ran 20 s each with no finding (build-fuzz.log)"
     elif [ "$fuzz_status" -eq 124 ]; then

@@ -45,11 +45,7 @@ Parsed parse(std::string_view uri, const DriverDefaults& defaults = {}) {
   else bad(uri, "unknown scheme '" + std::string(scheme) + "' (visca:, visca-ip:, devsim+visca:, devsim+visca-ip:)");
   std::map<std::string, std::string> q = internal::split_uri_query(uri, rest);
   auto take = [&](const char* key) { return internal::take_uri_key(q, key); };
-  if (const std::string t = take("timeout_ms"); !t.empty()) {
-    const long ms = to_long(uri, "timeout_ms", t);
-    if (ms <= 0) bad(uri, "'timeout_ms' must be > 0");
-    p.timeout = std::chrono::milliseconds(ms);
-  }
+  if (const std::string t = take("timeout_ms"); !t.empty()) p.timeout = internal::uri_timeout_ms(uri, "timeout_ms", t);
   p.timeout = defaults.floored(p.timeout);
   p.mode = take("mode");
   if (!p.mode.empty() && p.mode != "velocity" && p.mode != "position") bad(uri, "'mode' must be velocity or position, got '" + p.mode + "'");

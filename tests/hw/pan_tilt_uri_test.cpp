@@ -62,5 +62,25 @@ TEST(PanTiltUri, BadUrisNameTheProblem) {
   expect_msg("dynamixel:/dev/ttyUSB0?accel=3", "unknown key 'accel'");
 }
 
+// A fuzzer finding (CI, stop 27): a timeout of 14750226666666666 ms overflowed the signed
+// conversion to the Dynamixel bus's microseconds (UBSan). Every driver's timeout_ms is now
+// bounded to 1..60000 ms where the URI is read, the same bound for each scheme.
+TEST(PanTiltUri, ReplyTimeoutsAreBoundedForEveryScheme) {
+  for (const std::string uri : {"dynamixel:/dev/ttyUSB0?timeout_ms=14750226666666666", "ptu:/dev/ttyUSB0?timeout_ms=60001",
+                                "ptu+tcp://host:4000?timeout_ms=0", "dynamixel:/dev/ttyUSB0?timeout_ms=-20",
+                                "visca:/dev/ttyUSB0?timeout_ms=9223372036854775807"}) {
+    try {
+      (void)make_pan_tilt(uri);
+      ADD_FAILURE() << "no throw for " << uri;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'timeout_ms' must be 1..60000 ms, got "), std::string::npos) << e.what();
+    }
+  }
+  // The bounds themselves are accepted.
+  EXPECT_NO_THROW((void)make_pan_tilt("dynamixel:/dev/ttyUSB0?timeout_ms=60000"));
+  EXPECT_NO_THROW((void)make_pan_tilt("ptu:/dev/ttyUSB0?timeout_ms=1"));
+  EXPECT_NO_THROW((void)make_pan_tilt("visca:/dev/ttyUSB0?timeout_ms=60000"));
+}
+
 }  // namespace
 }  // namespace saccade::hw
