@@ -14,7 +14,9 @@
 // with one line
 //   summary: zhao_panning_fast_fps=.. zhao_panning_reference_fps=.. oike_panning_fast_fps=..
 //            oike_panning_reference_fps=.. mean_abs_diff_dn=..
-// (mean_abs_diff_dn: the larger of the two systems').
+// (mean_abs_diff_dn: the larger of the two systems'), then zhao_panning_fast_avx2_fps and
+// oike_panning_fast_avx2_fps (the panning fast cases on the AVX2 kernels, the baseline of the
+// AVX-512 ones) and avx512 (1 where the CPU has AVX-512 and the fast cases use it).
 #include <benchmark/benchmark.h>
 
 #include <fmt/format.h>
@@ -27,8 +29,11 @@
 #include <memory>
 #include <string>
 
+#include "model/cpu_features.hpp"
 #include "model/optics/camera_head.hpp"
+#include "model/scene/plane_line_integral.hpp"
 #include "model/scene/renderer.hpp"
+#include "model/scene/sensor.hpp"
 
 namespace {
 
@@ -185,6 +190,26 @@ void BM_OikeBgrStillFast(benchmark::State& state) {
 void BM_OikeBgrPanningFast(benchmark::State& state) {
   run(state, "oike_panning_fast", oike_scene(), oike_camera(), oike_sensor(), 1.0 / 30.0, 1.0 / 60.0, kOikePan, kFast);
 }
+// The panning fast cases with the AVX2 kernels where the CPU also has AVX-512 (the same frames
+// to float rounding; on a CPU without AVX-512 these equal the cases above).
+struct Avx2Only {
+  Avx2Only() {
+    scene::internal::set_plane_avx512(false);
+    scene::internal::set_sensor_avx512(false);
+  }
+  ~Avx2Only() {
+    scene::internal::set_plane_avx512(true);
+    scene::internal::set_sensor_avx512(true);
+  }
+};
+void BM_ZhaoBayerPanningFastAvx2(benchmark::State& state) {
+  const Avx2Only avx2;
+  run(state, "zhao_panning_fast_avx2", zhao_scene(), zhao_camera2(), scene::SensorSettings{}, 0.002, 0.002, kZhaoPan, kFast);
+}
+void BM_OikeBgrPanningFastAvx2(benchmark::State& state) {
+  const Avx2Only avx2;
+  run(state, "oike_panning_fast_avx2", oike_scene(), oike_camera(), oike_sensor(), 1.0 / 30.0, 1.0 / 60.0, kOikePan, kFast);
+}
 
 BENCHMARK(BM_ZhaoBayerStill)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ZhaoBayerPanning)->Unit(benchmark::kMillisecond)->MinTime(1.0);
@@ -194,6 +219,8 @@ BENCHMARK(BM_ZhaoBayerStillFast)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ZhaoBayerPanningFast)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OikeBgrStillFast)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OikeBgrPanningFast)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ZhaoBayerPanningFastAvx2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_OikeBgrPanningFastAvx2)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
 
@@ -215,8 +242,10 @@ int main(int argc, char** argv) {
     return it == fps_by_case().end() ? 0.0 : it->second;
   };
   fmt::print("summary: zhao_panning_fast_fps={:.1f} zhao_panning_reference_fps={:.1f} oike_panning_fast_fps={:.1f} "
-             "oike_panning_reference_fps={:.1f} mean_abs_diff_dn={:.3f}\n",
+             "oike_panning_reference_fps={:.1f} mean_abs_diff_dn={:.3f} zhao_panning_fast_avx2_fps={:.1f} "
+             "oike_panning_fast_avx2_fps={:.1f} avx512={}\n",
              fps("zhao_panning_fast"), fps("zhao_panning_reference"), fps("oike_panning_fast"), fps("oike_panning_reference"),
-             std::max(zhao_diff, oike_diff));
+             std::max(zhao_diff, oike_diff), fps("zhao_panning_fast_avx2"), fps("oike_panning_fast_avx2"),
+             saccade::model::cpu_has_avx512() ? 1 : 0);
   return 0;
 }

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "model/scene/plane_row.hpp"
 #include "model/scene/renderer.hpp"
 #include "model/scene/row_parallel.hpp"
 
@@ -117,13 +118,9 @@ namespace {
 
 using Rgba = Eigen::Array4f;
 
-// A piece of a segment is taken along its middle row while it crosses fewer texture rows than
-// this: a slanted piece and its middle row differ in where they cross a horizontal edge by at
-// most one row, under a defocus disc of about a texel (docs/renderer.md, "Fast mode").
-constexpr float kMaxPieceRows = 2.0f;
-// At most 8 pieces (a pixel sweeping more than 16 texture rows in one exposure takes each
-// piece along its middle row), like the reference's 8 sub-exposures of the shipped configs.
-constexpr int kMaxPieces = 8;
+using internal::kMaxPieceRows;
+using internal::kMaxPieces;
+using internal::PlaneRow;
 
 // A prefix-sum table in one of the two layouts: E floats an entry (4: RGBA, value Rgba; 1: one
 // channel's plane, value float).
@@ -182,28 +179,8 @@ Table<E> table_of(const cv::Mat& m, const PrefilteredPlaneTexture& t) {
   return {m.ptr<float>(0), m.ptr<float>(1) - m.ptr<float>(0), t.cols(), t.rows()};
 }
 
-// The row, 8 pixels at a time with AVX2 and FMA: the same segment ends,
-// one-piece test, indices and weights as the portable loop in integrate_plane, and the eight
-// prefix-sum loads as gathers from the three planes (one buffer; lane l reads the plane of
-// column c + l's filter). Writes m for one-piece pixels and 0 for the others, the segment ends
-// of every pixel, and bit l of general[c / 8] where pixel c + l is seen and its segment crosses
-// texture rows (the caller takes those along segment_mean). The one-channel row takes a block
-// with such a pixel along segment_mean's pieces itself, 8 lanes at a time, and clears its bits.
-// n is a multiple of 8 (the buffers are padded).
-struct PlaneRow {
-  const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
-  const float* h1;
-  const float* x;  // ray (x, y, 1) of each pixel
-  const float* y;
-  int n;
-  int width;                  // pixels of the image row (<= n; kRgba writes only these)
-  const float* base;          // planes() data
-  std::int32_t offset[2];     // plane start (floats) of even and odd columns' channels
-  std::int32_t stride;        // floats from one padded row to the next
-  float cols, rows, limit, shade, min_w, max_piece_rows;
-  std::int32_t last_i, last_j;
-};
-
+// The row, 8 pixels at a time with AVX2 and FMA (PlaneRow, plane_row.hpp, says what a row
+// kernel computes and writes).
 #if defined(__x86_64__)
 #define SACCADE_PLANE_AVX2 1
 #define SACCADE_AVX2 __attribute__((target("avx2,fma")))
@@ -391,7 +368,7 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
 
 #endif
 
-std::atomic<bool> plane_simd{true};
+std::atomic<bool> plane_simd{true}, plane_avx512{true};
 
 [[maybe_unused]] bool cpu_has_avx2_fma() {
 #if defined(SACCADE_PLANE_AVX2)
@@ -401,10 +378,16 @@ std::atomic<bool> plane_simd{true};
 #endif
 }
 
+// The one-channel row's 16-lane kernel (plane_row_avx512.cpp).
+[[maybe_unused]] bool plane_avx512_on() {
+  return cpu_has_avx2_fma() && internal::plane_row_avx512_available() && plane_avx512.load(std::memory_order_relaxed);
+}
+
 }  // namespace
 
 namespace internal {
 void set_plane_simd(bool enabled) { plane_simd.store(enabled, std::memory_order_relaxed); }
+void set_plane_avx512(bool enabled) { plane_avx512.store(enabled, std::memory_order_relaxed); }
 }  // namespace internal
 
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start, const Eigen::Matrix3d& map_end,
@@ -423,7 +406,7 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   // (both straight loops the compiler vectorises), then the prefix-sum loads. Pixels whose
   // segment crosses a texture row take the general path (segment_mean).
   const size_t n = static_cast<size_t>(cols);
-  const size_t n8 = (n + 7) / 8 * 8;  // the AVX2 row's padding
+  const size_t n8 = (n + internal::kRowBlock - 1) / internal::kRowBlock * internal::kRowBlock;  // the SIMD rows' padding
   const float colsf = static_cast<float>(texture.cols()), rowsf = static_cast<float>(texture.rows());
   const int last_i = texture.cols() - 1, last_j = texture.rows();
   // Only the layout this image needs is made (PrefilteredPlaneTexture makes each on first use).
@@ -439,6 +422,7 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   const std::ptrdiff_t plane_stride = plane_table[0].stride;
 #if defined(SACCADE_PLANE_AVX2)
   const bool avx2 = cpu_has_avx2_fma();
+  const bool avx512 = one_channel && plane_avx512_on();
   const Eigen::Matrix<float, 3, 3, Eigen::RowMajor> H0_rows = H0, H1_rows = H1;
 #endif
   // Rows [row_begin, row_end) with their own scratch rows (parallel_rows: a row's result
@@ -449,10 +433,10 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
     std::vector<std::uint8_t> general(n8 / 8);
     std::vector<std::int32_t> ia(n), ib(n), jr(n);
 #if defined(SACCADE_PLANE_AVX2)
-    PlaneRow avx2_row{};
+    PlaneRow simd_row{};
     if (avx2) {
       const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
-      avx2_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), cols, base, {0, 0},
+      simd_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), cols, base, {0, 0},
                   static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
                   kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
     }
@@ -481,7 +465,7 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
       };
       if (avx2 && !one_channel) {
         float* out = radiance.ptr<float>(r);
-        plane_row_avx2<true>(avx2_row, out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        plane_row_avx2<true>(simd_row, out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
         for_each_general([&](size_t c) {
           const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
           for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];
@@ -491,12 +475,16 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
       if (avx2) {
         const std::array<int, 2> channel_of{bayer_channel(pattern, r, 0), bayer_channel(pattern, r, 1)};
         const std::int32_t plane_floats = static_cast<std::int32_t>((texture.rows() + 2) * plane_stride);
-        avx2_row.offset[0] = channel_of[0] * plane_floats;
-        avx2_row.offset[1] = channel_of[1] * plane_floats;
+        simd_row.offset[0] = channel_of[0] * plane_floats;
+        simd_row.offset[1] = channel_of[1] * plane_floats;
         // Straight into the image row when it holds whole blocks of 8.
         float* out = radiance.ptr<float>(r);
         float* block_out = n8 == n ? out : row_out.data();
-        plane_row_avx2<false>(avx2_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        if (avx512) {
+          internal::plane_row_avx512(simd_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        } else {
+          plane_row_avx2<false>(simd_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+        }
         if (block_out != out) std::copy_n(row_out.begin(), n, out);
         for_each_general([&](size_t c) {
           out[c] = plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;

@@ -97,9 +97,10 @@ class PrefilteredPlaneTexture {
 /// maps: a still exposure). Pixels whose ray misses the plane at either end get 0. With a Bayer
 /// `mosaic`, only the channel of each pixel's filter is computed and `radiance` is CV_32FC1
 /// (a mosaic radiance, which expose() takes for a sensor of that mosaic). On CPUs with AVX2 and
-/// FMA the rows are computed 8 pixels at a time (chosen at run time; the same arithmetic up to
-/// rounding, fused multiply-adds). `threads` > 1 splits the rows over that many threads
-/// (parallel_rows), with the same result.
+/// FMA the rows are computed 8 pixels at a time, a one-channel row 16 at a time where the CPU
+/// also has AVX-512 (chosen at run time; the same arithmetic up to rounding, fused
+/// multiply-adds). `threads` > 1 splits the rows over that many threads (parallel_rows), with
+/// the same result.
 void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix3d& map_start,
                      const Eigen::Matrix3d& map_end, const PixelRays& rays, float shade, cv::Mat& radiance,
                      std::optional<SensorOutput> mosaic = std::nullopt, int threads = 1);
@@ -108,6 +109,9 @@ namespace internal {
 /// Tests only: false makes integrate_plane take its portable loops on any CPU (default true), so
 /// that both paths are checked against each other on a machine with AVX2.
 void set_plane_simd(bool enabled);
+/// Tests and benchmarks: false makes a one-channel (Bayer) row take the AVX2 kernel where the
+/// CPU also has AVX-512 (default true: the 16-lane kernel, plane_row.hpp).
+void set_plane_avx512(bool enabled);
 }  // namespace internal
 
 }  // namespace saccade::model::scene

@@ -1,16 +1,16 @@
 // Photo-electrons, noise and quantisation; see sensor.hpp.
+#include "model/simd_intrinsics.hpp"  // first: see there
 #include "model/scene/sensor.hpp"
 #include "model/cpu_features.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#if defined(__x86_64__)
-#include <immintrin.h>
-#elif defined(__SSE2__)
+#if !defined(__x86_64__) && defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 #include <array>
+#include <atomic>
 #include <numbers>
 #include <vector>
 #include <cmath>
@@ -188,9 +188,84 @@ SACCADE_SENSOR_AVX2 int photo_electrons_to_dn_avx2(const float* value, const flo
   return j;
 }
 
+// AVX-512 (F, DQ, BW, VL: model::cpu_has_avx512) versions, 16 values a step: the 64-bit
+// multiplies of the hash are native (DQ) and each gather fetches 16 values. The products and
+// sums are written with explicit rounding (_mm512_mul_round_ps, _mm512_add_round_ps: round to
+// nearest, as the plain operations) because AVX-512 F has fused multiply-adds and GCC would
+// otherwise contract a product and a sum into one, which rounds once: the DN would no longer be
+// the portable code's bits.
+#define SACCADE_SENSOR_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512vl,avx2")))
+constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
+
+SACCADE_SENSOR_AVX512 inline __m512i splitmix64_avx512(__m512i x) {
+  x = _mm512_add_epi64(x, _mm512_set1_epi64(static_cast<long long>(0x9e3779b97f4a7c15ULL)));
+  x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 30)), _mm512_set1_epi64(static_cast<long long>(0xbf58476d1ce4e5b9ULL)));
+  x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 27)), _mm512_set1_epi64(static_cast<long long>(0x94d049bb133111ebULL)));
+  return _mm512_xor_si512(x, _mm512_srli_epi64(x, 31));
+}
+
+// group_deviates_avx2 for count a multiple of 8: eight groups (32 deviates) a step.
+SACCADE_SENSOR_AVX512 void group_deviates_avx512(std::uint64_t key, std::uint64_t group, std::uint64_t count,
+                                                 const float* quantiles, float* d) {
+  constexpr std::uint64_t kStep = 0xd1b54a32d192ed03ULL;
+  const auto at = [group](std::uint64_t k) { return static_cast<long long>(group + k); };
+  __m512i g = _mm512_mullo_epi64(_mm512_setr_epi64(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)),
+                                 _mm512_set1_epi64(static_cast<long long>(kStep)));
+  const __m512i step = _mm512_set1_epi64(static_cast<long long>(8 * kStep));
+  const __m512i k = _mm512_set1_epi64(static_cast<long long>(key));
+  for (std::uint64_t i = 0; i < count; i += 8, d += 32) {
+    const __m512i bits = splitmix64_avx512(_mm512_xor_si512(k, g));
+    g = _mm512_add_epi64(g, step);
+    const __m512i lo = _mm512_cvtepu16_epi32(_mm512_castsi512_si256(bits));
+    const __m512i hi = _mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(bits, 1));
+    _mm512_storeu_ps(d, _mm512_i32gather_ps(lo, quantiles, 4));
+    _mm512_storeu_ps(d + 16, _mm512_i32gather_ps(hi, quantiles, 4));
+  }
+}
+
+// photo_electrons_to_dn_avx2, 16 values at a time (the same operations, rounded as written).
+SACCADE_SENSOR_AVX512 int photo_electrons_to_dn_avx512(const float* value, const float* deviate, int n, float white_e,
+                                                       float read2, float v_per_e, bool noisy, bool linear,
+                                                       const std::uint8_t* gamma_lut, std::uint8_t* dn, std::int32_t* index) {
+  const __m512i low_byte = _mm512_set1_epi32(0xff);
+  const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f);
+  const __m512 white = _mm512_set1_ps(white_e), read = _mm512_set1_ps(read2), per_e = _mm512_set1_ps(v_per_e);
+  const __m512 scale = _mm512_set1_ps(linear ? 255.0f : 65535.0f);
+  int j = 0;
+  for (; j + 16 <= n; j += 16) {
+    const __m512 e = _mm512_mul_round_ps(_mm512_max_ps(_mm512_loadu_ps(value + j), zero), white, kNearest);
+    const __m512 ne = noisy ? _mm512_add_round_ps(e,
+                                                  _mm512_mul_round_ps(_mm512_sqrt_ps(_mm512_add_round_ps(e, read, kNearest)),
+                                                                      _mm512_loadu_ps(deviate + j), kNearest),
+                                                  kNearest)
+                            : e;
+    const __m512 v = _mm512_min_ps(_mm512_max_ps(_mm512_mul_round_ps(ne, per_e, kNearest), zero), one);
+    const __m512i q = _mm512_cvttps_epi32(_mm512_add_round_ps(_mm512_mul_round_ps(scale, v, kNearest), half, kNearest));
+    if (linear || gamma_lut) {
+      // The DN (linear) or the table's byte at each index (4 bytes gathered, the low one kept).
+      const __m512i d =
+          linear ? q : _mm512_and_si512(_mm512_i32gather_epi32(q, reinterpret_cast<const int*>(gamma_lut), 1), low_byte);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(dn + j), _mm512_cvtusepi32_epi8(d));
+    } else {
+      _mm512_storeu_si512(index + j, q);
+    }
+  }
+  return j;
+}
+
 #endif
 
+// The AVX-512 kernels where the CPU has them and tests have not turned them off.
+std::atomic<bool> sensor_avx512_enabled{true};
+[[maybe_unused]] bool sensor_avx512() {
+  return model::cpu_has_avx512() && sensor_avx512_enabled.load(std::memory_order_relaxed);
+}
+
 }  // namespace
+
+namespace internal {
+void set_sensor_avx512(bool enabled) { sensor_avx512_enabled.store(enabled, std::memory_order_relaxed); }
+}  // namespace internal
 
 void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect roi, double exposure, std::uint64_t seed,
                    cv::Mat& out) {
@@ -283,8 +358,14 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
         float* d = deviate.data() + (4 * whole_begin - first);
         std::uint64_t group = whole_begin;
 #if defined(__x86_64__)
+        if (sensor_avx512()) {
+          const std::uint64_t count = (whole_end - group) / 8 * 8;
+          group_deviates_avx512(key, group, count, quantiles.data(), d);
+          group += count;
+          d += 4 * count;
+        }
         if (model::cpu_has_avx2()) {
-          const std::uint64_t count = (whole_end - whole_begin) / 4 * 4;
+          const std::uint64_t count = (whole_end - group) / 4 * 4;
           group_deviates_avx2(key, group, count, quantiles.data(), d);
           group += count;
           d += 4 * count;
@@ -303,9 +384,13 @@ void expose_region(const SensorSettings& s, const cv::Mat& radiance, cv::Rect ro
     // The DN go straight to the output row (the AVX2 path also looks the gamma table up).
     int done = 0;
 #if defined(__x86_64__)
+    if (sensor_avx512()) {
+      done = photo_electrons_to_dn_avx512(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear,
+                                          linear ? nullptr : lut.data(), o, index.data());
+    }
     if (model::cpu_has_avx2()) {
-      done = photo_electrons_to_dn_avx2(value.data(), deviate.data(), n, white_e, read2, v_per_e, noisy, linear,
-                                        linear ? nullptr : lut.data(), o, index.data());
+      done += photo_electrons_to_dn_avx2(value.data() + done, deviate.data() + done, n - done, white_e, read2, v_per_e, noisy,
+                                         linear, linear ? nullptr : lut.data(), o + done, index.data() + done);
     }
 #endif
     photo_electrons_to_dn(value.data() + done, deviate.data() + done, n - done, white_e, read2, v_per_e, noisy, linear,

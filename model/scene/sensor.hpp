@@ -61,4 +61,11 @@ void expose(const SensorSettings& sensor, const cv::Mat& radiance_rgb, double ex
 void expose_region(const SensorSettings& sensor, const cv::Mat& radiance_rgb, cv::Rect roi, double exposure,
                    std::uint64_t seed, cv::Mat& out);
 
+namespace internal {
+/// Tests only: false makes expose() take its AVX2 kernels where the CPU also has AVX-512
+/// (default true), so that both are checked against the formula on an AVX-512 machine. Every
+/// path gives the same bits.
+void set_sensor_avx512(bool enabled);
+}  // namespace internal
+
 }  // namespace saccade::model::scene

@@ -3,6 +3,7 @@
 // texture along its segment (analytic integral of a sinusoid), and the plane is black outside
 // its extent (a segment half outside sees half the radiance).
 #include "model/scene/plane_line_integral.hpp"
+#include "model/scene/plane_row.hpp"
 
 #include <gtest/gtest.h>
 
@@ -157,13 +158,44 @@ TEST(PlaneLineIntegral, VectorAndPortablePathsAgree) {
   const Eigen::Matrix3d start = A * Eigen::AngleAxisd(-0.04, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Matrix3d end = A * Eigen::AngleAxisd(0.07, Eigen::Vector3d(0.8, 1.0, 0.0).normalized()).toRotationMatrix();
   for (const auto mosaic : {std::optional<SensorOutput>(), std::optional<SensorOutput>(SensorOutput::kBayerRggb)}) {
-    cv::Mat vector, portable;
+    cv::Mat vector, avx2, portable;
     integrate_plane(prefix, start, end, rays, 0.9f, vector, mosaic);
+    internal::set_plane_avx512(false);
+    integrate_plane(prefix, start, end, rays, 0.9f, avx2, mosaic);
+    internal::set_plane_avx512(true);
     internal::set_plane_simd(false);
     integrate_plane(prefix, start, end, rays, 0.9f, portable, mosaic);
     internal::set_plane_simd(true);
     EXPECT_LT(cv::norm(vector, portable, cv::NORM_INF), 1e-4);
+    EXPECT_LT(cv::norm(avx2, portable, cv::NORM_INF), 1e-4);
     EXPECT_GT(cv::norm(portable, cv::NORM_INF), 0.1);
+  }
+}
+
+TEST(PlaneLineIntegral, SixteenLaneMosaicRowAgreesWithTheEightLaneRow) {
+  // The AVX-512 row (one-channel rows, where the CPU has it) against the AVX2 row on a still
+  // camera (one-piece segments), a pan (one-piece) and a fast tilt (every segment crosses
+  // texture rows: the pieces path), at a width of whole 16-pixel blocks and one with a tail of 3.
+  if (!internal::plane_row_avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  cv::Mat texture(150, 170, CV_32FC3);
+  cv::randu(texture, 0.0, 1.0);
+  const PrefilteredPlaneTexture prefix(texture, 1.7);
+  Eigen::Matrix3d A;
+  A << 60, 0, 85, 0, 60, 75, 0, 0, 1;
+  const Eigen::Matrix3d still = A;
+  const Eigen::Matrix3d pan = A * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d tilt = A * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (const int width : {48, 51}) {
+    const PixelRays rays(optics::CameraIntrinsics(70, 70, 0.5 * (width - 1), 20.5, width, 41));
+    for (const Eigen::Matrix3d& end : {still, pan, tilt}) {
+      cv::Mat sixteen, eight;
+      integrate_plane(prefix, still, end, rays, 0.9f, sixteen, SensorOutput::kBayerGrbg);
+      internal::set_plane_avx512(false);
+      integrate_plane(prefix, still, end, rays, 0.9f, eight, SensorOutput::kBayerGrbg);
+      internal::set_plane_avx512(true);
+      EXPECT_LT(cv::norm(sixteen, eight, cv::NORM_INF), 1e-4) << "width " << width;  // float rounding
+      EXPECT_GT(cv::norm(eight, cv::NORM_INF), 0.1);
+    }
   }
 }
 
@@ -182,17 +214,20 @@ TEST(PlaneLineIntegral, RowsSplitOverThreadsGiveTheSameImage) {
   for (const optics::CameraIntrinsics& K : {optics::CameraIntrinsics(70, 70, 25.5, 20.5, 51, 41),
                                             optics::CameraIntrinsics(70, 70, 23.5, 20.5, 48, 41), distorted}) {
     const PixelRays rays(K);
-    for (const bool simd : {true, false}) {
+    for (const int level : {2, 1, 0}) {  // AVX-512 where the CPU has it, AVX2, portable
+      const bool simd = level > 0;
       internal::set_plane_simd(simd);
+      internal::set_plane_avx512(level == 2);
       for (const auto mosaic : {std::optional<SensorOutput>(), std::optional<SensorOutput>(SensorOutput::kBayerGbrg)}) {
         cv::Mat one, split;
         integrate_plane(prefix, start, end, rays, 0.9f, one, mosaic, 1);
         integrate_plane(prefix, start, end, rays, 0.9f, split, mosaic, 3);
-        EXPECT_EQ(cv::norm(one, split, cv::NORM_INF), 0.0) << "simd " << simd << " width " << K.width();
+        EXPECT_EQ(cv::norm(one, split, cv::NORM_INF), 0.0) << "level " << level << " width " << K.width();
         EXPECT_GT(cv::norm(one, cv::NORM_INF), 0.1);
       }
     }
     internal::set_plane_simd(true);
+    internal::set_plane_avx512(true);
   }
 }
 

@@ -136,20 +136,24 @@ TEST(Sensor, NoisyDnEqualsTheDocumentedFormulaValueByValue) {
   cv::Mat radiance(s.height, s.width, CV_32FC3);
   cv::randu(radiance, -0.1, 1.3);
   const std::uint64_t seed = 12345;
-  cv::Mat out;
-  expose(s, radiance, 0.0015, seed, out);
-  const std::uint64_t key = mix(seed);
-  const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
-  const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
-  const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
-  for (int r = 0; r < s.height; ++r) {
-    for (int c = 0; c < s.width; ++c) {
-      const std::uint64_t i = static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c);
-      const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
-      const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
-      const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[bayer_channel(s.output, r, c)]) * white_e;
-      const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
-      ASSERT_EQ(out.at<std::uint8_t>(r, c), static_cast<std::uint8_t>(255.0f * v + 0.5f)) << r << "," << c;
+  for (const bool avx512 : {true, false}) {  // each vector path (AVX-512 where the CPU has it, AVX2)
+    internal::set_sensor_avx512(avx512);
+    cv::Mat out;
+    expose(s, radiance, 0.0015, seed, out);
+    internal::set_sensor_avx512(true);
+    const std::uint64_t key = mix(seed);
+    const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
+    const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
+    const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
+    for (int r = 0; r < s.height; ++r) {
+      for (int c = 0; c < s.width; ++c) {
+        const std::uint64_t i = static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c);
+        const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
+        const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
+        const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[bayer_channel(s.output, r, c)]) * white_e;
+        const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+        ASSERT_EQ(out.at<std::uint8_t>(r, c), static_cast<std::uint8_t>(255.0f * v + 0.5f)) << r << "," << c << " avx512 " << avx512;
+      }
     }
   }
 }
@@ -166,25 +170,29 @@ TEST(Sensor, NoisyGammaBgrDnEqualsTheDocumentedFormulaValueByValue) {
   cv::Mat radiance(s.height, s.width, CV_32FC3);
   cv::randu(radiance, -0.1, 1.3);
   const std::uint64_t seed = 777;
-  cv::Mat out;
-  expose(s, radiance, 0.0015, seed, out);
-  ASSERT_EQ(out.type(), CV_8UC3);
-  const std::uint64_t key = mix(seed);
-  const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
-  const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
-  const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
-  for (int r = 0; r < s.height; ++r) {
-    for (int c = 0; c < s.width; ++c) {
-      for (int k = 0; k < 3; ++k) {  // k: B, G, R
-        const std::uint64_t i = (static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c)) * 3 +
-                                static_cast<std::uint64_t>(k);
-        const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
-        const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
-        const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[2 - k]) * white_e;
-        const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
-        const int index = static_cast<int>(65535.0f * v + 0.5f);
-        const auto dn = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(index / 65535.0, 1.0 / s.gamma)));
-        ASSERT_EQ(out.at<cv::Vec3b>(r, c)[k], dn) << r << "," << c << "," << k;
+  for (const bool avx512 : {true, false}) {  // each vector path (AVX-512 where the CPU has it, AVX2)
+    internal::set_sensor_avx512(avx512);
+    cv::Mat out;
+    expose(s, radiance, 0.0015, seed, out);
+    internal::set_sensor_avx512(true);
+    ASSERT_EQ(out.type(), CV_8UC3);
+    const std::uint64_t key = mix(seed);
+    const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
+    const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
+    const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
+    for (int r = 0; r < s.height; ++r) {
+      for (int c = 0; c < s.width; ++c) {
+        for (int k = 0; k < 3; ++k) {  // k: B, G, R
+          const std::uint64_t i = (static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c)) * 3 +
+                                  static_cast<std::uint64_t>(k);
+          const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
+          const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
+          const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[2 - k]) * white_e;
+          const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+          const int index = static_cast<int>(65535.0f * v + 0.5f);
+          const auto dn = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(index / 65535.0, 1.0 / s.gamma)));
+          ASSERT_EQ(out.at<cv::Vec3b>(r, c)[k], dn) << r << "," << c << "," << k << " avx512 " << avx512;
+        }
       }
     }
   }
