@@ -437,7 +437,8 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
     if (avx2) {
       const float* base = one_channel ? texture.planes().ptr<float>(0) : table;
       simd_row = {H0_rows.data(), H1_rows.data(), x.data(), y.data(), static_cast<int>(n8), cols, base, {0, 0},
-                  static_cast<std::int32_t>(one_channel ? plane_stride : stride), colsf, rowsf, limit, shade, kMinW,
+                  static_cast<std::int32_t>(one_channel ? plane_stride : stride),
+                  static_cast<std::int32_t>(one_channel ? texture.planes().total() : 0), colsf, rowsf, limit, shade, kMinW,
                   kMaxPieceRows, static_cast<std::int32_t>(last_i), static_cast<std::int32_t>(last_j)};
     }
 #endif

@@ -35,6 +35,7 @@ struct PlaneRow {
   const float* base;          // planes() data
   std::int32_t offset[2];     // plane start (floats) of even and odd columns' channels
   std::int32_t stride;        // floats from one padded row to the next
+  std::int32_t floats;        // floats in base (the one-channel rows' window loads stay below)
   float cols, rows, limit, shade, min_w, max_piece_rows;
   std::int32_t last_i, last_j;
 };

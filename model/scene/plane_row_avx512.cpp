@@ -38,6 +38,25 @@ SACCADE_AVX512 inline __m512 lerp_gather(const float* base, __m512i idx, __m512 
   const __m512 lo = _mm512_permutex2var_ps(p07, even, p8f), hi = _mm512_permutex2var_ps(p07, odd, p8f);
   return _mm512_fmadd_ps(f, _mm512_sub_ps(hi, lo), lo);
 }
+// The same for a coherent block (a pan: each column parity's 8 lanes read entries within 32
+// floats of one texture row): the two parities' windows of 32 floats are loaded whole and the
+// entries picked by permutes, where the gathers fetch them one by one. rel: a lane's index
+// minus its parity's window start (rel + 1 < 32). The same values as lerp_gather.
+struct Window {
+  __m512 even0, even1, odd0, odd1;
+};
+SACCADE_AVX512 inline Window load_window(const float* even, const float* odd) {
+  return {_mm512_loadu_ps(even), _mm512_loadu_ps(even + 16), _mm512_loadu_ps(odd), _mm512_loadu_ps(odd + 16)};
+}
+SACCADE_AVX512 inline __m512 pick(const Window& w, __m512i rel) {
+  constexpr __mmask16 kOddLanes = 0xAAAA;
+  return _mm512_mask_blend_ps(kOddLanes, _mm512_permutex2var_ps(w.even0, rel, w.even1),
+                              _mm512_permutex2var_ps(w.odd0, rel, w.odd1));
+}
+SACCADE_AVX512 inline __m512 lerp_window(const Window& w, __m512i rel, __m512 f) {
+  const __m512 lo = pick(w, rel), hi = pick(w, _mm512_add_epi32(rel, _mm512_set1_epi32(1)));
+  return _mm512_fmadd_ps(f, _mm512_sub_ps(hi, lo), lo);
+}
 SACCADE_AVX512 inline std::int32_t lane(__m512i v, int k) {
   alignas(64) std::int32_t a[16];
   _mm512_store_si512(a, v);
@@ -127,8 +146,45 @@ SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, flo
       _mm_prefetch(reinterpret_cast<const char*>(q.base + at + 2 * q.stride), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(q.base + at + 3 * q.stride), _MM_HINT_T0);
     }
-    const __m512 d0 = _mm512_sub_ps(lerp_gather(q.base, gb, fb), lerp_gather(q.base, ga, fa));
-    const __m512 d1 = _mm512_sub_ps(lerp_gather(q.base, gb1, fb), lerp_gather(q.base, ga1, fa));
+    // A coherent block: the lanes' texture rows j are one or two adjacent rows, and each column
+    // parity's entries ia .. ib + 1 lie within 32 floats. Then the rows j_lo, j_lo + 1 (and
+    // j_lo + 2 where the block straddles two rows) are read as windows, else by gathers. The
+    // windows start at the smaller of the block's first and last lanes of each parity (the
+    // ends of a monotonic row); the vector tests below decide whether every lane fits.
+    constexpr __mmask16 kOddLanes = 0xAAAA;
+    alignas(64) std::int32_t ia_l[16], j_l[16];
+    _mm512_store_si512(ia_l, ia);
+    _mm512_store_si512(j_l, j);
+    const std::int32_t j_lo = std::min(j_l[0], j_l[15]);
+    const std::int32_t even_lo = std::min(ia_l[0], ia_l[14]), odd_lo = std::min(ia_l[1], ia_l[15]);
+    const __m512i origin = _mm512_mask_blend_epi32(kOddLanes, _mm512_set1_epi32(even_lo), _mm512_set1_epi32(odd_lo));
+    const __m512i ra = _mm512_sub_epi32(ia, origin), rb = _mm512_sub_epi32(ib, origin);
+    const __m512i dj = _mm512_sub_epi32(j, _mm512_set1_epi32(j_lo));
+    const __mmask16 upper = _mm512_cmpgt_epi32_mask(dj, _mm512_setzero_si512());
+    const std::int32_t even_at = e + j_lo * q.stride + even_lo, odd_at = o + j_lo * q.stride + odd_lo;
+    const bool coherent = _mm512_cmple_epu32_mask(dj, _mm512_set1_epi32(1)) == 0xFFFF &&
+                          _mm512_cmpge_epi32_mask(ra, _mm512_setzero_si512()) == 0xFFFF &&
+                          _mm512_cmplt_epi32_mask(rb, _mm512_set1_epi32(31)) == 0xFFFF &&
+                          std::max(even_at, odd_at) + 2 * q.stride + 32 <= q.floats;
+    __m512 d0, d1;
+    if (coherent) {
+      const float *even = q.base + even_at, *odd = q.base + odd_at;
+      const Window row0 = load_window(even, odd), row1 = load_window(even + q.stride, odd + q.stride);
+      const __m512 a1 = lerp_window(row1, ra, fa), b1 = lerp_window(row1, rb, fb);
+      if (upper == 0) {
+        d0 = _mm512_sub_ps(lerp_window(row0, rb, fb), lerp_window(row0, ra, fa));
+        d1 = _mm512_sub_ps(b1, a1);
+      } else {
+        // Lanes on row j_lo + 1 read rows j_lo + 1 and j_lo + 2.
+        const Window row2 = load_window(even + 2 * q.stride, odd + 2 * q.stride);
+        d0 = _mm512_mask_blend_ps(upper, _mm512_sub_ps(lerp_window(row0, rb, fb), lerp_window(row0, ra, fa)), _mm512_sub_ps(b1, a1));
+        d1 = _mm512_mask_blend_ps(upper, _mm512_sub_ps(b1, a1),
+                                  _mm512_sub_ps(lerp_window(row2, rb, fb), lerp_window(row2, ra, fa)));
+      }
+    } else {
+      d0 = _mm512_sub_ps(lerp_gather(q.base, gb, fb), lerp_gather(q.base, ga, fa));
+      d1 = _mm512_sub_ps(lerp_gather(q.base, gb1, fb), lerp_gather(q.base, ga1, fa));
+    }
     const __m512 m = _mm512_mul_ps(_mm512_fmadd_ps(wy, _mm512_sub_ps(d1, d0), d0), scale);
     _mm512_storeu_ps(out + c, _mm512_maskz_mov_ps(one_piece, m));
   }

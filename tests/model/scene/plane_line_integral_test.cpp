@@ -11,6 +11,8 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace saccade::model::scene {
 namespace {
@@ -174,8 +176,10 @@ TEST(PlaneLineIntegral, VectorAndPortablePathsAgree) {
 
 TEST(PlaneLineIntegral, SixteenLaneMosaicRowAgreesWithTheEightLaneRow) {
   // The AVX-512 row (one-channel rows, where the CPU has it) against the AVX2 row on a still
-  // camera (one-piece segments), a pan (one-piece) and a fast tilt (every segment crosses
-  // texture rows: the pieces path), at a width of whole 16-pixel blocks and one with a tail of 3.
+  // camera (one-piece segments), a pan (one-piece), a fast tilt (every segment crosses texture
+  // rows: the pieces path) and a rolled camera, still and panning (blocks whose pixels read two
+  // texture rows: the windows' straddling case), at a width of whole 16-pixel blocks and one
+  // with a tail of 3.
   if (!internal::plane_row_avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
   cv::Mat texture(150, 170, CV_32FC3);
   cv::randu(texture, 0.0, 1.0);
@@ -185,13 +189,17 @@ TEST(PlaneLineIntegral, SixteenLaneMosaicRowAgreesWithTheEightLaneRow) {
   const Eigen::Matrix3d still = A;
   const Eigen::Matrix3d pan = A * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Matrix3d tilt = A * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d roll = A * Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d roll_pan = roll * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const std::vector<std::pair<Eigen::Matrix3d, Eigen::Matrix3d>> exposures{
+      {still, still}, {still, pan}, {still, tilt}, {roll, roll}, {roll, roll_pan}};
   for (const int width : {48, 51}) {
     const PixelRays rays(optics::CameraIntrinsics(70, 70, 0.5 * (width - 1), 20.5, width, 41));
-    for (const Eigen::Matrix3d& end : {still, pan, tilt}) {
+    for (const auto& [start, end] : exposures) {
       cv::Mat sixteen, eight;
-      integrate_plane(prefix, still, end, rays, 0.9f, sixteen, SensorOutput::kBayerGrbg);
+      integrate_plane(prefix, start, end, rays, 0.9f, sixteen, SensorOutput::kBayerGrbg);
       internal::set_plane_avx512(false);
-      integrate_plane(prefix, still, end, rays, 0.9f, eight, SensorOutput::kBayerGrbg);
+      integrate_plane(prefix, start, end, rays, 0.9f, eight, SensorOutput::kBayerGrbg);
       internal::set_plane_avx512(true);
       EXPECT_LT(cv::norm(sixteen, eight, cv::NORM_INF), 1e-4) << "width " << width;  // float rounding
       EXPECT_GT(cv::norm(eight, cv::NORM_INF), 0.1);
