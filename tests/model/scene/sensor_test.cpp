@@ -128,6 +128,18 @@ float normal_quantile(int j) {
   return static_cast<float>(0.5 * (lo + hi));
 }
 
+// The normalised noisy value v = clamp((e + sqrt(e + read^2) deviate) / full well, 0, 1) of
+// value index i, radiance `value`, exposure and seed (seed != 0), as sensor.hpp documents it.
+float documented_value(const SensorSettings& s, double exposure, std::uint64_t seed, std::uint64_t i, float value) {
+  const std::uint64_t bits = mix(mix(seed) ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
+  const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
+  const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * exposure / s.reference_exposure);
+  const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
+  const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
+  const float e = std::max(0.0f, value) * white_e;
+  return std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+}
+
 TEST(Sensor, NoisyDnEqualsTheDocumentedFormulaValueByValue) {
   SensorSettings s;
   s.width = 37;  // odd: groups of four straddle rows
@@ -141,17 +153,10 @@ TEST(Sensor, NoisyDnEqualsTheDocumentedFormulaValueByValue) {
     cv::Mat out;
     expose(s, radiance, 0.0015, seed, out);
     internal::set_sensor_avx512(true);
-    const std::uint64_t key = mix(seed);
-    const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
-    const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
-    const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
     for (int r = 0; r < s.height; ++r) {
       for (int c = 0; c < s.width; ++c) {
         const std::uint64_t i = static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c);
-        const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
-        const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
-        const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[bayer_channel(s.output, r, c)]) * white_e;
-        const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+        const float v = documented_value(s, 0.0015, seed, i, radiance.at<cv::Vec3f>(r, c)[bayer_channel(s.output, r, c)]);
         ASSERT_EQ(out.at<std::uint8_t>(r, c), static_cast<std::uint8_t>(255.0f * v + 0.5f)) << r << "," << c << " avx512 " << avx512;
       }
     }
@@ -176,19 +181,12 @@ TEST(Sensor, NoisyGammaBgrDnEqualsTheDocumentedFormulaValueByValue) {
     expose(s, radiance, 0.0015, seed, out);
     internal::set_sensor_avx512(true);
     ASSERT_EQ(out.type(), CV_8UC3);
-    const std::uint64_t key = mix(seed);
-    const float white_e = static_cast<float>(s.white_level_dn / 255.0 * s.full_well_electrons * 0.0015 / s.reference_exposure);
-    const float read2 = static_cast<float>(s.read_noise_electrons * s.read_noise_electrons);
-    const float v_per_e = static_cast<float>(1.0 / s.full_well_electrons);
     for (int r = 0; r < s.height; ++r) {
       for (int c = 0; c < s.width; ++c) {
         for (int k = 0; k < 3; ++k) {  // k: B, G, R
           const std::uint64_t i = (static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(s.width) + static_cast<std::uint64_t>(c)) * 3 +
                                   static_cast<std::uint64_t>(k);
-          const std::uint64_t bits = mix(key ^ ((i / 4) * 0xd1b54a32d192ed03ULL));
-          const float deviate = normal_quantile(static_cast<int>((bits >> (16 * (i % 4))) & 0xffff));
-          const float e = std::max(0.0f, radiance.at<cv::Vec3f>(r, c)[2 - k]) * white_e;
-          const float v = std::clamp((e + std::sqrt(e + read2) * deviate) * v_per_e, 0.0f, 1.0f);
+          const float v = documented_value(s, 0.0015, seed, i, radiance.at<cv::Vec3f>(r, c)[2 - k]);
           const int index = static_cast<int>(65535.0f * v + 0.5f);
           const auto dn = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(index / 65535.0, 1.0 / s.gamma)));
           ASSERT_EQ(out.at<cv::Vec3b>(r, c)[k], dn) << r << "," << c << "," << k << " avx512 " << avx512;
