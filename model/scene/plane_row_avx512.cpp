@@ -57,12 +57,6 @@ SACCADE_AVX512 inline __m512 lerp_window(const Window& w, __m512i rel, __m512 f)
   const __m512 lo = pick(w, rel), hi = pick(w, _mm512_add_epi32(rel, _mm512_set1_epi32(1)));
   return _mm512_fmadd_ps(f, _mm512_sub_ps(hi, lo), lo);
 }
-SACCADE_AVX512 inline std::int32_t lane(__m512i v, int k) {
-  alignas(64) std::int32_t a[16];
-  _mm512_store_si512(a, v);
-  return a[k];
-}
-
 SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1, std::uint8_t* general) {
   const __m512 a00 = _mm512_set1_ps(q.h0[0]), a01 = _mm512_set1_ps(q.h0[1]), a02 = _mm512_set1_ps(q.h0[2]);
   const __m512 a10 = _mm512_set1_ps(q.h0[3]), a11 = _mm512_set1_ps(q.h0[4]), a12 = _mm512_set1_ps(q.h0[5]);
@@ -141,8 +135,10 @@ SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, flo
     const __m512i ga1 = _mm512_add_epi32(ga, stride), gb1 = _mm512_add_epi32(gb, stride);
     // Gathers do not wake the hardware prefetcher: ask for what the next image rows will read
     // (two and three texture rows further, both channels, at the block's two ends).
+    alignas(64) std::int32_t ga_l[16];
+    _mm512_store_si512(ga_l, ga);
     for (const int k : {0, 1, 14, 15}) {
-      const std::int32_t at = lane(ga, k);
+      const std::int32_t at = ga_l[k];
       _mm_prefetch(reinterpret_cast<const char*>(q.base + at + 2 * q.stride), _MM_HINT_T0);
       _mm_prefetch(reinterpret_cast<const char*>(q.base + at + 3 * q.stride), _MM_HINT_T0);
     }
