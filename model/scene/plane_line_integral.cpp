@@ -210,14 +210,42 @@ SACCADE_AVX2 inline __m256 lerp_gather_avx2(const float* base, __m256i idx, __m2
   return _mm256_fmadd_ps(f, _mm256_sub_ps(hi, lo), lo);
 }
 
+// Table<4>::segment_mean of one pixel's segment, times the shade, each piece's eight RGBA
+// entries as four 32-byte loads (the same arithmetic up to rounding: the pieces' common
+// 1 / (2 half) is applied once). The RGBA row's pixels whose segment crosses texture rows
+// (the pendulum's tilts: up to 40 % of an Oike frame in scalar code before).
+SACCADE_AVX2 inline __m128 segment_mean_rgba_avx2(const PlaneRow& q, float u0, float v0, float u1, float v1) {
+  const float du = u1 - u0, dv = v1 - v0;
+  const int pieces = std::min(kMaxPieces, 1 + static_cast<int>(std::abs(dv) / q.max_piece_rows));
+  const float pieces_f = static_cast<float>(pieces);
+  const float half = std::max(0.5f, 0.5f * std::abs(du) / pieces_f);
+  const float rows1 = q.rows + 1.0f;
+  __m128 sum = _mm_setzero_ps();
+  for (int k = 0; k < pieces; ++k) {
+    const float s = (static_cast<float>(k) + 0.5f) / pieces_f;
+    const float uc = u0 + s * du, vc = v0 + s * dv;
+    const float a = std::clamp(uc - half + 0.5f, 0.0f, q.cols), b = std::clamp(uc + half + 0.5f, 0.0f, q.cols);
+    const float y = std::clamp(vc + 1.0f, 0.0f, rows1);
+    const int ia = std::min(static_cast<int>(a), q.last_i), ib = std::min(static_cast<int>(b), q.last_i);
+    const int j = std::min(static_cast<int>(y), q.last_j);
+    const __m128 fa = _mm_set1_ps(a - static_cast<float>(ia)), fb = _mm_set1_ps(b - static_cast<float>(ib));
+    const float* r0 = q.base + static_cast<std::ptrdiff_t>(j) * q.stride;
+    const __m256 pa0 = _mm256_loadu_ps(r0 + 4 * ia), pb0 = _mm256_loadu_ps(r0 + 4 * ib);
+    const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride + 4 * ia), pb1 = _mm256_loadu_ps(r0 + q.stride + 4 * ib);
+    const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb), lerp_pair_avx2(pa0, fa));
+    const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb), lerp_pair_avx2(pa1, fa));
+    sum = _mm_add_ps(sum, _mm_fmadd_ps(_mm_set1_ps(y - static_cast<float>(j)), _mm_sub_ps(d1, d0), d0));
+  }
+  return _mm_mul_ps(sum, _mm_set1_ps(0.5f * q.shade / (half * pieces_f)));
+}
+
 // kRgba: the same for the RGBA table (offsets unused, stride in floats, 4 floats an entry); out
 // is then the RGB image row (3 floats a pixel, `width` pixels: each pixel's RGBA is one 16-byte
 // store whose fourth float the next pixel overwrites; the row's last pixel is stored as three
 // floats, so nothing beyond the row is touched). The two entries a lerp needs are one 32-byte
 // load per pixel.
 template <bool kRgba>
-SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1,
-                                 std::uint8_t* general) {
+SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out) {
   const __m256 a00 = _mm256_set1_ps(q.h0[0]), a01 = _mm256_set1_ps(q.h0[1]), a02 = _mm256_set1_ps(q.h0[2]);
   const __m256 a10 = _mm256_set1_ps(q.h0[3]), a11 = _mm256_set1_ps(q.h0[4]), a12 = _mm256_set1_ps(q.h0[5]);
   const __m256 a20 = _mm256_set1_ps(q.h0[6]), a21 = _mm256_set1_ps(q.h0[7]), a22 = _mm256_set1_ps(q.h0[8]);
@@ -243,13 +271,8 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
     const __m256 V0 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(a10, X, _mm256_fmadd_ps(a11, Y, a12)), i0), neg_lim, lim);
     const __m256 U1 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(b00, X, _mm256_fmadd_ps(b01, Y, b02)), i1), neg_lim, lim);
     const __m256 V1 = clamp_avx2(_mm256_mul_ps(_mm256_fmadd_ps(b10, X, _mm256_fmadd_ps(b11, Y, b12)), i1), neg_lim, lim);
-    _mm256_storeu_ps(u0 + c, U0);
-    _mm256_storeu_ps(v0 + c, V0);
-    _mm256_storeu_ps(u1 + c, U1);
-    _mm256_storeu_ps(v1 + c, V1);
     const __m256 one_piece = _mm256_and_ps(_mm256_cmp_ps(_mm256_andnot_ps(sign, _mm256_sub_ps(V1, V0)), max_rows, _CMP_LT_OQ), seen);
     const int general_bits = _mm256_movemask_ps(_mm256_andnot_ps(one_piece, seen));
-    general[c / 8] = static_cast<std::uint8_t>(general_bits);
     const __m256 half = _mm256_max_ps(half_v, _mm256_mul_ps(half_v, _mm256_andnot_ps(sign, _mm256_sub_ps(U1, U0))));
     const __m256 um = _mm256_mul_ps(half_v, _mm256_add_ps(U0, U1)), vm = _mm256_mul_ps(half_v, _mm256_add_ps(V0, V1));
     const __m256 a = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_sub_ps(um, half), half_v), zero), cols);
@@ -264,7 +287,13 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
     if constexpr (kRgba) {
       const __m256i row0 = _mm256_mullo_epi32(j, stride);
       alignas(32) std::int32_t ga[8], gb[8];
-      alignas(32) float fa_l[8], fb_l[8], wy_l[8], scale_l[8], one_l[8];
+      alignas(32) float fa_l[8], fb_l[8], wy_l[8], scale_l[8], one_l[8], u0_l[8], v0_l[8], u1_l[8], v1_l[8];
+      if (general_bits != 0) {
+        _mm256_store_ps(u0_l, U0);
+        _mm256_store_ps(v0_l, V0);
+        _mm256_store_ps(u1_l, U1);
+        _mm256_store_ps(v1_l, V1);
+      }
       _mm256_store_si256(reinterpret_cast<__m256i*>(ga), _mm256_add_epi32(row0, _mm256_slli_epi32(ia, 2)));
       _mm256_store_si256(reinterpret_cast<__m256i*>(gb), _mm256_add_epi32(row0, _mm256_slli_epi32(ib, 2)));
       _mm256_store_ps(fa_l, fa);
@@ -280,22 +309,21 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
         if (c + l >= q.width) break;
         float* o = out + 3 * (c + l);
         const bool last = c + l == q.width - 1;
-        if (one_l[l] == 0.0f) {
-          if (last) {
-            o[0] = o[1] = o[2] = 0.0f;
-          } else {
-            _mm_storeu_ps(o, _mm_setzero_ps());
-          }
-          continue;
+        __m128 m;
+        if (one_l[l] != 0.0f) {
+          const float* r0 = q.base + ga[l];
+          const float* s0 = q.base + gb[l];
+          const __m128 fa1 = _mm_set1_ps(fa_l[l]), fb1 = _mm_set1_ps(fb_l[l]);
+          const __m256 pa0 = _mm256_loadu_ps(r0), pb0 = _mm256_loadu_ps(s0);
+          const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride), pb1 = _mm256_loadu_ps(s0 + q.stride);
+          const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
+          const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
+          m = _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l]));
+        } else if ((general_bits >> l) & 1) {
+          m = segment_mean_rgba_avx2(q, u0_l[l], v0_l[l], u1_l[l], v1_l[l]);
+        } else {
+          m = _mm_setzero_ps();
         }
-        const float* r0 = q.base + ga[l];
-        const float* s0 = q.base + gb[l];
-        const __m128 fa1 = _mm_set1_ps(fa_l[l]), fb1 = _mm_set1_ps(fb_l[l]);
-        const __m256 pa0 = _mm256_loadu_ps(r0), pb0 = _mm256_loadu_ps(s0);
-        const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride), pb1 = _mm256_loadu_ps(s0 + q.stride);
-        const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
-        const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
-        const __m128 m = _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l]));
         if (last) {
           alignas(16) float rgba[4];
           _mm_store_ps(rgba, m);
@@ -345,7 +373,6 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out, float* u0, float
       }
       const __m256 piece_scale = _mm256_div_ps(_mm256_mul_ps(half_shade, reciprocal_avx2(half_p)), pieces_f);
       _mm256_storeu_ps(out + c, _mm256_and_ps(_mm256_mul_ps(sum, piece_scale), seen));
-      general[c / 8] = 0;
       continue;
     }
     const __m256i row0 = _mm256_add_epi32(offsets, _mm256_mullo_epi32(j, stride));
@@ -430,7 +457,6 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
   auto rows_part = [&](int row_begin, int row_end) {
     std::vector<float> x(n8), y(n8), u0(n8), v0(n8), u1(n8), v1(n8), seen(n), one_piece(n), fa(n), fb(n), wy(n), scale(n);
     std::vector<float> row_out(n8);
-    std::vector<std::uint8_t> general(n8 / 8);
     std::vector<std::int32_t> ia(n), ib(n), jr(n);
 #if defined(SACCADE_PLANE_AVX2)
     PlaneRow simd_row{};
@@ -455,22 +481,9 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
         for (size_t c = n; c < n8; ++c) x[c] = x[n - 1], y[c] = y[n - 1];  // padding lanes: any seen point
       }
 #if defined(SACCADE_PLANE_AVX2)
-      // Pixels whose segment crosses texture rows (the AVX2 row's general bits) take segment_mean.
-      auto for_each_general = [&](auto&& take) {
-        for (size_t b = 0; b < n8 / 8; ++b) {
-          for (unsigned bits = general[b]; bits != 0; bits &= bits - 1) {
-            const size_t c = 8 * b + static_cast<size_t>(__builtin_ctz(bits));
-            if (c < n) take(c);
-          }
-        }
-      };
       if (avx2 && !one_channel) {
         float* out = radiance.ptr<float>(r);
-        plane_row_avx2<true>(simd_row, out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
-        for_each_general([&](size_t c) {
-          const Rgba m = rgba_table.segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
-          for (size_t k = 0; k < 3; ++k) out[3 * c + k] = m[static_cast<Eigen::Index>(k)];
-        });
+        plane_row_avx2<true>(simd_row, out);
         continue;
       }
       if (avx2) {
@@ -482,14 +495,11 @@ void integrate_plane(const PrefilteredPlaneTexture& texture, const Eigen::Matrix
         float* out = radiance.ptr<float>(r);
         float* block_out = n8 == n ? out : row_out.data();
         if (avx512) {
-          internal::plane_row_avx512(simd_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+          internal::plane_row_avx512(simd_row, block_out);
         } else {
-          plane_row_avx2<false>(simd_row, block_out, u0.data(), v0.data(), u1.data(), v1.data(), general.data());
+          plane_row_avx2<false>(simd_row, block_out);
         }
         if (block_out != out) std::copy_n(row_out.begin(), n, out);
-        for_each_general([&](size_t c) {
-          out[c] = plane_table[static_cast<size_t>(channel_of[c & 1])].segment_mean(u0[c], v0[c], u1[c], v1[c]) * shade;
-        });
         continue;
       }
 #endif

@@ -20,11 +20,11 @@ inline constexpr int kRowBlock = 16;
 
 /// The row for a SIMD kernel: the same segment ends, one-piece test, indices and weights as the
 /// portable loop in integrate_plane, and the prefix-sum loads as gathers from the three planes
-/// (one buffer; lane l reads the plane of column c + l's filter). A kernel writes m for one-piece
-/// pixels and 0 for the others, the segment ends of every pixel, and bit l of general[c / 8]
-/// where pixel c + l is seen and its segment crosses texture rows (the caller takes those along
-/// segment_mean). The one-channel rows take a block with such a pixel along segment_mean's
-/// pieces themselves, all lanes at a time, and clear its bits.
+/// (one buffer; lane l reads the plane of column c + l's filter) or, for the RGBA table, as
+/// 32-byte loads a pixel. A kernel writes every pixel of the row: a seen pixel whose segment
+/// crosses texture rows is taken along segment_mean's pieces in the kernel (the one-channel rows
+/// all lanes of its block at a time, the RGBA row that pixel's four channels at a time), an
+/// unseen pixel is 0.
 struct PlaneRow {
   const float* h0;  // row-major 3 x 3 maps pixel ray -> homogeneous texture point
   const float* h1;
@@ -47,6 +47,6 @@ bool plane_row_avx512_available();
 /// on twice the lanes (its reciprocal estimate has 14 bits where AVX2's has 12, both refined by
 /// one Newton step, so the two agree to float rounding, not bit for bit).
 /// @throws std::logic_error where plane_row_avx512_available() is false.
-void plane_row_avx512(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1, std::uint8_t* general);
+void plane_row_avx512(const PlaneRow& q, float* out);
 
 }  // namespace saccade::model::scene::internal

@@ -57,7 +57,7 @@ SACCADE_AVX512 inline __m512 lerp_window(const Window& w, __m512i rel, __m512 f)
   const __m512 lo = pick(w, rel), hi = pick(w, _mm512_add_epi32(rel, _mm512_set1_epi32(1)));
   return _mm512_fmadd_ps(f, _mm512_sub_ps(hi, lo), lo);
 }
-SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1, std::uint8_t* general) {
+SACCADE_AVX512 void row(const PlaneRow& q, float* out) {
   const __m512 a00 = _mm512_set1_ps(q.h0[0]), a01 = _mm512_set1_ps(q.h0[1]), a02 = _mm512_set1_ps(q.h0[2]);
   const __m512 a10 = _mm512_set1_ps(q.h0[3]), a11 = _mm512_set1_ps(q.h0[4]), a12 = _mm512_set1_ps(q.h0[5]);
   const __m512 a20 = _mm512_set1_ps(q.h0[6]), a21 = _mm512_set1_ps(q.h0[7]), a22 = _mm512_set1_ps(q.h0[8]);
@@ -82,10 +82,6 @@ SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, flo
     const __m512 V0 = clamp(_mm512_mul_ps(_mm512_fmadd_ps(a10, X, _mm512_fmadd_ps(a11, Y, a12)), i0), neg_lim, lim);
     const __m512 U1 = clamp(_mm512_mul_ps(_mm512_fmadd_ps(b00, X, _mm512_fmadd_ps(b01, Y, b02)), i1), neg_lim, lim);
     const __m512 V1 = clamp(_mm512_mul_ps(_mm512_fmadd_ps(b10, X, _mm512_fmadd_ps(b11, Y, b12)), i1), neg_lim, lim);
-    _mm512_storeu_ps(u0 + c, U0);
-    _mm512_storeu_ps(v0 + c, V0);
-    _mm512_storeu_ps(u1 + c, U1);
-    _mm512_storeu_ps(v1 + c, V1);
     const __m512 du = _mm512_sub_ps(U1, U0), dv = _mm512_sub_ps(V1, V0);
     const __mmask16 one_piece = _mm512_cmp_ps_mask(_mm512_abs_ps(dv), max_rows, _CMP_LT_OQ) & seen;
     if (const __mmask16 crossing = seen & static_cast<__mmask16>(~one_piece); crossing != 0) {
@@ -117,10 +113,8 @@ SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, flo
       }
       const __m512 piece_scale = _mm512_div_ps(_mm512_mul_ps(half_shade, reciprocal(half_p)), pieces_f);
       _mm512_storeu_ps(out + c, _mm512_maskz_mov_ps(seen, _mm512_mul_ps(sum, piece_scale)));
-      general[c / 8] = general[c / 8 + 1] = 0;
       continue;
     }
-    general[c / 8] = general[c / 8 + 1] = 0;
     const __m512 half = _mm512_max_ps(half_v, _mm512_mul_ps(half_v, _mm512_abs_ps(du)));
     const __m512 um = _mm512_mul_ps(half_v, _mm512_add_ps(U0, U1)), vm = _mm512_mul_ps(half_v, _mm512_add_ps(V0, V1));
     const __m512 a = clamp(_mm512_add_ps(_mm512_sub_ps(um, half), half_v), zero, cols);
@@ -190,10 +184,10 @@ SACCADE_AVX512 void row(const PlaneRow& q, float* out, float* u0, float* v0, flo
 
 bool plane_row_avx512_available() { return model::cpu_has_avx512(); }
 
-void plane_row_avx512(const PlaneRow& q, float* out, float* u0, float* v0, float* u1, float* v1, std::uint8_t* general) {
+void plane_row_avx512(const PlaneRow& q, float* out) {
 #if defined(__x86_64__)
   if (plane_row_avx512_available()) {
-    row(q, out, u0, v0, u1, v1, general);
+    row(q, out);
     return;
   }
 #endif

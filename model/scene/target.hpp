@@ -42,6 +42,7 @@ class EllipsoidTarget {
   [[nodiscard]] const Eigen::Vector3d& semi_axes() const { return semi_axes_; }
   [[nodiscard]] double bounding_radius() const { return semi_axes_.maxCoeff(); }
   [[nodiscard]] double emission() const { return emission_; }
+  [[nodiscard]] TargetPattern pattern() const { return pattern_; }
   /// Linear RGB albedo in [0, 1] at the surface point with unit-sphere coordinates `n_O`
   /// (the point on the unit sphere that the ellipsoid maps to it).
   [[nodiscard]] Eigen::Vector3f albedo(const Eigen::Vector3d& n_O) const;

@@ -16,6 +16,66 @@ namespace {
 
 SACCADE_CAST_AVX2 inline __m256 f(double v) { return _mm256_set1_ps(static_cast<float>(v)); }
 
+// EllipsoidTarget::albedo's flower (target.cpp) in float, 8 points at a time:
+//   petal = cos(5 atan2(z, x) + 4 y), fold = (1 + petal) / 2,
+//   hue = 352 + 12 petal (1 + y) / 2 [deg], saturation 0.65 + 0.3 fold, value 0.45 + 0.5 fold,
+// then hsv_to_rgb (colour.hpp). With c = x / rho, s = z / rho (rho = |(x, z)|): cos 5a and sin 5a
+// are the Chebyshev forms c (16 c^4 - 20 c^2 + 5) and s (16 s^4 - 20 s^2 + 5); cos 4y and sin 4y
+// come from Taylor series of cos y and sin y (|y| <= 1: remainders below 2e-10) and two
+// double-angle steps. Agrees with the double albedo to about 1e-6 (TargetRowCast tests).
+struct Rgb8 {
+  __m256 r, g, b;
+};
+// One lane-wise hsv_to_rgb channel: m + C where at_c, m + X where at_x, m elsewhere.
+SACCADE_CAST_AVX2 inline __m256 pick_avx2(__m256 m, __m256 chroma, __m256 x, __m256 at_c, __m256 at_x) {
+  return _mm256_add_ps(m, _mm256_or_ps(_mm256_and_ps(at_c, chroma), _mm256_and_ps(at_x, x)));
+}
+SACCADE_CAST_AVX2 inline Rgb8 flower_albedo_avx2(__m256 x, __m256 y, __m256 z) {
+  const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f), zero = _mm256_setzero_ps();
+  const __m256 rho2 = _mm256_fmadd_ps(x, x, _mm256_mul_ps(z, z));
+  // atan2(0, 0) = 0: the axis points take c = 1, s = 0.
+  const __m256 on_axis = _mm256_cmp_ps(rho2, _mm256_set1_ps(1e-30f), _CMP_LT_OQ);
+  const __m256 inv_rho = _mm256_div_ps(one, _mm256_sqrt_ps(_mm256_max_ps(rho2, _mm256_set1_ps(1e-30f))));
+  const __m256 c = _mm256_blendv_ps(_mm256_mul_ps(x, inv_rho), one, on_axis);
+  const __m256 s = _mm256_blendv_ps(_mm256_mul_ps(z, inv_rho), zero, on_axis);
+  const __m256 c2 = _mm256_mul_ps(c, c), s2 = _mm256_mul_ps(s, s);
+  const __m256 k16 = _mm256_set1_ps(16.0f), k20 = _mm256_set1_ps(20.0f), k5 = _mm256_set1_ps(5.0f);
+  const __m256 cos5 = _mm256_mul_ps(c, _mm256_fmadd_ps(c2, _mm256_fmsub_ps(k16, c2, k20), k5));
+  const __m256 sin5 = _mm256_mul_ps(s, _mm256_fmadd_ps(s2, _mm256_fmsub_ps(k16, s2, k20), k5));
+  // sin y and cos y by Horner in y^2 (terms to y^11 and y^12).
+  const __m256 y2 = _mm256_mul_ps(y, y);
+  __m256 sp = _mm256_set1_ps(-1.0f / 39916800.0f);
+  for (const float k : {1.0f / 362880.0f, -1.0f / 5040.0f, 1.0f / 120.0f, -1.0f / 6.0f, 1.0f}) sp = _mm256_fmadd_ps(sp, y2, _mm256_set1_ps(k));
+  __m256 cp = _mm256_set1_ps(1.0f / 479001600.0f);
+  for (const float k : {-1.0f / 3628800.0f, 1.0f / 40320.0f, -1.0f / 720.0f, 1.0f / 24.0f, -0.5f, 1.0f}) cp = _mm256_fmadd_ps(cp, y2, _mm256_set1_ps(k));
+  const __m256 sin1 = _mm256_mul_ps(sp, y), cos1 = cp;
+  const __m256 two = _mm256_set1_ps(2.0f);
+  const __m256 sin2 = _mm256_mul_ps(two, _mm256_mul_ps(sin1, cos1)), cos2 = _mm256_fnmadd_ps(two, _mm256_mul_ps(sin1, sin1), one);
+  const __m256 sin4 = _mm256_mul_ps(two, _mm256_mul_ps(sin2, cos2)), cos4 = _mm256_fnmadd_ps(two, _mm256_mul_ps(sin2, sin2), one);
+  const __m256 petal = _mm256_fmsub_ps(cos5, cos4, _mm256_mul_ps(sin5, sin4));
+  const __m256 fold = _mm256_fmadd_ps(half, petal, half);
+  const __m256 hue = _mm256_fmadd_ps(_mm256_mul_ps(_mm256_set1_ps(12.0f), petal), _mm256_fmadd_ps(half, y, half),
+                                     _mm256_set1_ps(352.0f));
+  const __m256 sat = _mm256_fmadd_ps(_mm256_set1_ps(0.3f), fold, _mm256_set1_ps(0.65f));
+  const __m256 val = _mm256_fmadd_ps(half, fold, _mm256_set1_ps(0.45f));
+  // hsv_to_rgb: the hue wrapped into [0, 360), its sector and the ramp within it.
+  const __m256 wrapped = _mm256_fnmadd_ps(_mm256_set1_ps(360.0f), _mm256_floor_ps(_mm256_mul_ps(hue, _mm256_set1_ps(1.0f / 360.0f))), hue);
+  const __m256 h = _mm256_mul_ps(wrapped, _mm256_set1_ps(1.0f / 60.0f));
+  const __m256 sector = _mm256_min_ps(_mm256_floor_ps(h), k5);
+  const __m256 chroma = _mm256_mul_ps(val, sat);
+  const __m256 ramp = _mm256_fnmadd_ps(two, _mm256_floor_ps(_mm256_mul_ps(h, half)), h);  // fmod(h, 2)
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const __m256 xr = _mm256_mul_ps(chroma, _mm256_sub_ps(one, _mm256_andnot_ps(sign, _mm256_sub_ps(ramp, one))));
+  const __m256 m = _mm256_sub_ps(val, chroma);
+  // Sector -> (r, g, b): 0 (C, X, 0), 1 (X, C, 0), 2 (0, C, X), 3 (0, X, C), 4 (X, 0, C), 5 (C, 0, X).
+  const __m256 s0 = _mm256_cmp_ps(sector, zero, _CMP_EQ_OQ), s1 = _mm256_cmp_ps(sector, one, _CMP_EQ_OQ);
+  const __m256 s2s = _mm256_cmp_ps(sector, two, _CMP_EQ_OQ), s3 = _mm256_cmp_ps(sector, _mm256_set1_ps(3.0f), _CMP_EQ_OQ);
+  const __m256 s4 = _mm256_cmp_ps(sector, _mm256_set1_ps(4.0f), _CMP_EQ_OQ), s5 = _mm256_cmp_ps(sector, k5, _CMP_EQ_OQ);
+  return {pick_avx2(m, chroma, xr, _mm256_or_ps(s0, s5), _mm256_or_ps(s1, s4)),
+          pick_avx2(m, chroma, xr, _mm256_or_ps(s1, s2s), _mm256_or_ps(s0, s3)),
+          pick_avx2(m, chroma, xr, _mm256_or_ps(s3, s4), _mm256_or_ps(s2s, s5))};
+}
+
 SACCADE_CAST_AVX2 void cast_row_avx2(const EllipsoidTarget& shape, const TargetInstant& q, int row, int col0, int width,
                                      int ss, float weight, float* layer, float* alpha) {
   const __m256 m00 = f(q.M(0, 0)), m10 = f(q.M(1, 0)), m20 = f(q.M(2, 0));
@@ -29,7 +89,8 @@ SACCADE_CAST_AVX2 void cast_row_avx2(const EllipsoidTarget& shape, const TargetI
   const float dv_row = static_cast<float>(row - q.centre.y());
   const __m256 dv2 = _mm256_set1_ps(dv_row * dv_row), cull2 = f(q.cull2);
   const double diffuse = 1.0 - q.ambient;
-  alignas(32) float nx[8], ny[8], nz[8], cosine[8];
+  alignas(32) float nx[8], ny[8], nz[8], cosine[8], albedo_r[8], albedo_g[8], albedo_b[8];
+  const bool flower = shape.pattern() == TargetPattern::kFlower;
   for (int c = 0; c < width; c += 8) {
     const __m256 col = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(col0 + c)), lane);
     const __m256 du = _mm256_sub_ps(col, f(q.centre.x()));
@@ -69,10 +130,17 @@ SACCADE_CAST_AVX2 void cast_row_avx2(const EllipsoidTarget& shape, const TargetI
         _mm256_store_ps(ny, sy);
         _mm256_store_ps(nz, sz);
         _mm256_store_ps(cosine, _mm256_max_ps(cos_l, zero));
+        if (flower) {
+          const Rgb8 rgb = flower_albedo_avx2(sx, sy, sz);
+          _mm256_store_ps(albedo_r, rgb.r);
+          _mm256_store_ps(albedo_g, rgb.g);
+          _mm256_store_ps(albedo_b, rgb.b);
+        }
         for (int b = bits; b != 0; b &= b - 1) {
           const int l = __builtin_ctz(static_cast<unsigned>(b));
           const double shade = q.illumination * (q.ambient + diffuse * static_cast<double>(cosine[l]));
-          const Eigen::Vector3f albedo = shape.albedo(Eigen::Vector3d(nx[l], ny[l], nz[l]));
+          const Eigen::Vector3f albedo = flower ? Eigen::Vector3f(albedo_r[l], albedo_g[l], albedo_b[l])
+                                                : shape.albedo(Eigen::Vector3d(nx[l], ny[l], nz[l]));
           float* p = layer + 3 * (c + l);
           for (int k = 0; k < 3; ++k) p[k] += weight * static_cast<float>(albedo[k] * shade + q.emission);
           alpha[c + l] += weight;
@@ -80,6 +148,12 @@ SACCADE_CAST_AVX2 void cast_row_avx2(const EllipsoidTarget& shape, const TargetI
       }
     }
   }
+}
+SACCADE_CAST_AVX2 void flower_albedo8_avx2(const float* x, const float* y, const float* z, float* r, float* g, float* b) {
+  const Rgb8 rgb = flower_albedo_avx2(_mm256_loadu_ps(x), _mm256_loadu_ps(y), _mm256_loadu_ps(z));
+  _mm256_storeu_ps(r, rgb.r);
+  _mm256_storeu_ps(g, rgb.g);
+  _mm256_storeu_ps(b, rgb.b);
 }
 }  // namespace
 #endif
@@ -98,5 +172,17 @@ void target_row_cast(const EllipsoidTarget& shape, const TargetInstant& instant,
 #endif
   throw std::logic_error("target_row_cast: this CPU has no AVX2 and FMA (check target_row_cast_available)");
 }
+
+namespace internal {
+void flower_albedo8(const float* x, const float* y, const float* z, float* r, float* g, float* b) {
+#if defined(__x86_64__)
+  if (target_row_cast_available()) {
+    flower_albedo8_avx2(x, y, z, r, g, b);
+    return;
+  }
+#endif
+  throw std::logic_error("flower_albedo8: this CPU has no AVX2 and FMA (check target_row_cast_available)");
+}
+}  // namespace internal
 
 }  // namespace saccade::model::scene

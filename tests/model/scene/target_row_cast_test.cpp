@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace saccade::model::scene {
@@ -59,6 +61,40 @@ TEST(TargetRowCast, RaysHitAndShadeLikeTheDoubleSphereIntersection) {
   EXPECT_GT(pixels_hit, 1000);  // pi 20.5^2 = 1320 px
   EXPECT_LE(mismatched, 2);
   EXPECT_LT(worst_shade, 1e-5);
+}
+
+TEST(TargetRowCast, FlowerAlbedoInFloatIsTheDoubleAlbedo) {
+  if (!target_row_cast_available()) GTEST_SKIP() << "no AVX2 and FMA on this CPU";
+  // Points on the unit sphere, uniform (seeded), plus the poles (azimuth atan2(0, 0) = 0) and
+  // the azimuth's seam (z = -0 and +0 at x < 0); the hue crosses 360 deg, so both of its
+  // sectors are met.
+  const EllipsoidTarget flower = EllipsoidTarget::zhao2011_flower();
+  std::mt19937 rng(17);
+  std::normal_distribution<float> gauss;
+  std::vector<Eigen::Vector3f> points{{0, 1, 0}, {0, -1, 0}, {-1, 0, 0}, {-0.6f, 0.8f, 0}, {1, 0, 0}};
+  while (points.size() < 4000) {
+    const Eigen::Vector3f p(gauss(rng), gauss(rng), gauss(rng));
+    if (p.norm() > 1e-3f) points.push_back(p.normalized());
+  }
+  double worst = 0.0;
+  int above_360 = 0, below_360 = 0;
+  for (size_t i = 0; i < points.size(); i += 8) {
+    float x[8], y[8], z[8], rgb[3][8];
+    for (size_t l = 0; l < 8; ++l) {
+      const Eigen::Vector3f& p = points[std::min(i + l, points.size() - 1)];
+      x[l] = p.x(), y[l] = p.y(), z[l] = p.z();
+    }
+    internal::flower_albedo8(x, y, z, rgb[0], rgb[1], rgb[2]);
+    for (size_t l = 0; l < 8; ++l) {
+      const Eigen::Vector3f expected = flower.albedo(Eigen::Vector3d(x[l], y[l], z[l]));
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, static_cast<double>(std::abs(rgb[k][l] - expected[k])));
+      // The hue's sector: red above green means a hue below 360 deg (sector 5: B > G).
+      (expected[2] > expected[1] ? below_360 : above_360)++;
+    }
+  }
+  EXPECT_LT(worst, 2e-6);  // float rounding of the petal, hue and HSV conversion
+  EXPECT_GT(above_360, 100);
+  EXPECT_GT(below_360, 100);
 }
 
 }  // namespace
