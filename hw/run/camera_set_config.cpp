@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "hw/camera/camera_uri.hpp"
+#include "hw/clock.hpp"
 #include "hw/sim/sim_frame_source.hpp"
 
 namespace saccade::hw {
@@ -54,7 +55,9 @@ CameraSetConfig read_camera_set_config(const model::config::ConfigNode& root, co
     // Below one period: the reads sit that long after the frames (a whole period more is the
     // same phase, one frame older).
     if (s->has("align_s")) out.align_s = s->get_in<double>("align_s", 0.0, loop_period);
-    if (out.align_s && *out.align_s >= loop_period) {
+    // Compared in whole nanoseconds, as the loop holds both: an align_s a fraction of a
+    // nanosecond below the period would otherwise pass here and fail at the loop's start.
+    if (out.align_s && from_seconds(*out.align_s) >= from_seconds(loop_period)) {
       s->fail("align_s", fmt::format("must be below the loop period {:.6g} s, got {:.6g}", loop_period, *out.align_s));
     }
   }

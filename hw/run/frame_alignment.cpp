@@ -49,9 +49,9 @@ Nanoseconds frame_aligned_start(const camera::CameraSetDevice& cameras, Nanoseco
   const camera::FrameSet& set = cameras.frame_set();
   if (set.cycles() == 0) throw std::invalid_argument("frame alignment: the camera set has read no frames (activate it first)");
   std::vector<Nanoseconds> stamps;
+  const double rate = 1.0 / to_seconds(loop_period);
   for (int i = 0; i < set.size(); ++i) {
     const double fps = set.source(i).settings().fps;
-    const double rate = 1.0 / to_seconds(loop_period);
     if (!(std::abs(fps - rate) <= 1e-3 * rate)) {
       throw std::invalid_argument(fmt::format("camera_set.align_s: camera '{}' runs at {:.6g} frames/s, the loop at {:.6g} Hz; "
                                               "frames can be aligned only at the loop's rate",

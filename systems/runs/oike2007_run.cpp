@@ -55,11 +55,12 @@
 // devsim+visca:, devsim+visca-ip:), and with zoom_focus: the VISCA cameras' lenses move on it too.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
+#include <limits>
 #include <numbers>
 
 #include "estimation/exposure_state.hpp"
@@ -218,12 +219,14 @@ class OikeCycleLog final : public hw::CycleObserver {
 nlohmann::json frame_age_figures(const std::vector<OikeCycleLog::Row>& rows) {
   nlohmann::json out = nlohmann::json::object();
   for (size_t i = 0; i < 2; ++i) {
-    double sum = 0.0, worst = 0.0;
+    // The largest starts at -inf, not 0, so a negative age (a stamp after the read: clocks
+    // out of step) shows as the maximum instead of being hidden.
+    double sum = 0.0, worst = -std::numeric_limits<double>::infinity();
     for (const auto& r : rows) {
       sum += r.frame_age[i];
       worst = std::max(worst, r.frame_age[i]);
     }
-    out[i == 0 ? "left" : "right"] = {{"mean", rows.empty() ? 0.0 : sum / static_cast<double>(rows.size())}, {"max", worst}};
+    out[i == 0 ? "left" : "right"] = {{"mean", rows.empty() ? 0.0 : sum / static_cast<double>(rows.size())}, {"max", rows.empty() ? 0.0 : worst}};
   }
   return out;
 }

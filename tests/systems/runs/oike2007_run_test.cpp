@@ -293,6 +293,9 @@ TEST(Oike2007Run, ConfigErrorsNameTheKeyAndFile) {
   expect_key(std::regex_replace(sim, std::regex("align_s: 0.015"), "align_s: -0.001"), "camera_set.align_s", "must be in [0, 0.0333");
   expect_key(std::regex_replace(sim, std::regex("align_s: 0.015"), "align_s: 0.03333333333333333"), "camera_set.align_s",
              "must be below the loop period 0.0333333 s");
+  // A fraction of a nanosecond below the period is the period in the loop's whole nanoseconds.
+  expect_key(std::regex_replace(sim, std::regex("align_s: 0.015"), "align_s: 0.0333333333"), "camera_set.align_s",
+             "must be below the loop period 0.0333333 s");
   std::filesystem::remove_all(dir);
 }
 
