@@ -100,6 +100,15 @@ class Block {
   /// Whether output `output_port` depends on input `input_port` at the same instant.
   [[nodiscard]] virtual bool direct_feedthrough(int input_port, int output_port) const;
 
+  /// How many blocks of one instant, this one included, may have their output() (or
+  /// output_and_update()) run at once on different threads: 1 (the default) never beside
+  /// another. A block answering more promises that those calls touch only its own state,
+  /// inputs and outputs and data that is safe to share between threads; the Diagram then
+  /// evaluates a run of such blocks that do not read each other side by side (model/diagram.hpp),
+  /// with the same results as one after another. The camera render blocks answer their
+  /// renderer's `render.threads`: one instant's cameras are rendered in parallel.
+  [[nodiscard]] virtual int concurrent_outputs() const { return 1; }
+
  protected:
   Block() = default;
   /// Declares an input port; returns its index. @throws std::invalid_argument on a bad spec.

@@ -7,6 +7,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "model/parallel_for.hpp"
+
 namespace saccade::model {
 
 namespace {
@@ -203,6 +205,8 @@ void Diagram::finalize() {
   }
   derivative_mask_.assign(static_cast<size_t>(n), 0);
   for (int b : continuous_) merge(derivative_mask_, needs_for_inputs_[static_cast<size_t>(b)]);
+  concurrency_.assign(static_cast<size_t>(n), 1);
+  for (int b = 0; b < n; ++b) concurrency_[static_cast<size_t>(b)] = std::max(1, block(b).concurrent_outputs());
 
   // A block all of whose sources come before it in the evaluation order sees, when its output
   // is evaluated at an instant, the inputs its update would see after the whole instant's
@@ -265,6 +269,7 @@ DiagramContext Diagram::create_context() const {
   }
   ctx.due_.assign(n, 0);
   ctx.mask_.assign(n, 0);
+  ctx.group_.reserve(n);
   return ctx;
 }
 
@@ -292,12 +297,49 @@ void Diagram::evaluate_block(double t, int b, DiagramContext& ctx, bool at_insta
   }
 }
 
-void Diagram::evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask, bool at_instant) const {
-  for (int b : order_) {
+void Diagram::evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask, bool at_instant,
+                              bool held_too) const {
+  auto active = [&](int b) {
     const auto bi = static_cast<size_t>(b);
-    if (!mask[bi]) continue;
-    if (is_sampled_[bi] && !ctx.due_[bi]) continue;  // held between its sample instants
-    evaluate_block(t, b, ctx, at_instant);
+    // A sampled block holds its output between its instants (except for the first outputs).
+    return mask[bi] && (held_too || !is_sampled_[bi] || ctx.due_[bi]);
+  };
+  const size_t n = order_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const int b = order_[i];
+    if (!active(b)) continue;
+    if (concurrency_[static_cast<size_t>(b)] <= 1) {
+      evaluate_block(t, b, ctx, at_instant);
+      continue;
+    }
+    // A run of active blocks that may evaluate side by side (Block::concurrent_outputs) and
+    // that do not read each other, in evaluation order; blocks not evaluated now do not end it.
+    auto& group = ctx.group_;
+    group.clear();
+    group.push_back(b);
+    int parts = concurrency_[static_cast<size_t>(b)];
+    size_t j = i + 1;
+    for (; j < n; ++j) {
+      const int c = order_[j];
+      if (!active(c)) continue;
+      if (concurrency_[static_cast<size_t>(c)] <= 1) break;
+      bool independent = true;
+      for (int a : group) {
+        independent = independent && !needs_for_inputs_[static_cast<size_t>(c)][static_cast<size_t>(a)] &&
+                      !needs_for_inputs_[static_cast<size_t>(a)][static_cast<size_t>(c)];
+      }
+      if (!independent) break;
+      group.push_back(c);
+      parts = std::min(parts, concurrency_[static_cast<size_t>(c)]);
+    }
+    i = j - 1;
+    if (group.size() == 1) {
+      evaluate_block(t, b, ctx, at_instant);
+      continue;
+    }
+    parallel_for(static_cast<int>(group.size()), parts, [&](int begin, int end) {
+      for (int k = begin; k < end; ++k) evaluate_block(t, group[static_cast<size_t>(k)], ctx, at_instant);
+    });
   }
 }
 
@@ -390,7 +432,8 @@ void Diagram::evaluate(double t, DiagramContext& ctx, const std::vector<char>& b
 }
 
 void Diagram::initialize_outputs(double t, DiagramContext& ctx) const {
-  for (int b : order_) evaluate_block(t, b, ctx, false);
+  std::fill(ctx.mask_.begin(), ctx.mask_.end(), 1);
+  evaluate_masked(t, ctx, ctx.mask_, false, true);
 }
 
 std::vector<char> Diagram::dependencies_of_output(PortLocator where) const {

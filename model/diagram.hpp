@@ -6,6 +6,14 @@
 // are needed for what it computes (a frame renderer that feeds only a 500 Hz vision block is
 // not re-run inside every CVODE right-hand-side call). Sampled blocks are evaluated only at
 // their sample instants and hold their outputs in between (see block.hpp).
+//
+// Side by side: a run of blocks in the evaluation order that are all evaluated now, all answer
+// Block::concurrent_outputs() > 1 and do not read each other (directly or through feedthrough)
+// is evaluated on up to the smallest of their answers threads at once (model/parallel_for.hpp),
+// e.g. Zhao et al.'s four camera render blocks at a frame instant. Each block writes only its
+// own outputs and next state, so the results are those of the serial order. Such a run
+// allocates (the pool's hand-over): a diagram for the fixed-rate loop has none (its cameras
+// are devices).
 #pragma once
 
 #include <memory>
@@ -105,7 +113,10 @@ class Diagram {
   // at_instant: the call of sample(), where a due block with discrete state also computes
   // x_d[k+1] (Block::output_and_update); elsewhere outputs only.
   void evaluate_block(double t, int b, DiagramContext& ctx, bool at_instant) const;
-  void evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask, bool at_instant) const;
+  // The masked blocks in evaluation order, side by side where they may be (file comment);
+  // held_too: sampled blocks that are not due as well (the first outputs).
+  void evaluate_masked(double t, DiagramContext& ctx, const std::vector<char>& mask, bool at_instant,
+                       bool held_too = false) const;
 
   std::vector<std::shared_ptr<const Block>> blocks_;
   std::vector<std::string> names_;
@@ -125,6 +136,7 @@ class Diagram {
   std::vector<std::vector<char>> needs_for_inputs_;   // per block: blocks its inputs depend on
   std::vector<char> derivative_mask_;
   std::vector<char> inputs_precede_;  // per block: every source comes before it in order_
+  std::vector<int> concurrency_;      // per block: Block::concurrent_outputs() (>= 1)
 };
 
 }  // namespace saccade::model

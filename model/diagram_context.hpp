@@ -55,6 +55,7 @@ class DiagramContext {
   std::vector<Eigen::VectorXd> xd_scratch_;  // x_d[k+1] while all updates still read x_d[k]
   std::vector<char> due_;                   // per block: a sampled block whose instant is now
   std::vector<char> mask_;                  // scratch: blocks to evaluate at this instant
+  std::vector<int> group_;                  // scratch: blocks evaluated side by side (capacity n)
 };
 
 }  // namespace saccade::model

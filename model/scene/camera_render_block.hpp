@@ -86,6 +86,9 @@ class CameraRenderBlock final : public Block {
 
   [[nodiscard]] std::optional<Period> period() const override { return Period{settings_.frame_period, settings_.offset}; }
   void output(double t, const BlockState& x, const InputPorts& u, OutputPorts& y) const override;
+  /// render.threads: one instant's cameras render side by side on that many threads (the
+  /// block's cache has its own mutex; the renderer's shared state is thread-safe).
+  [[nodiscard]] int concurrent_outputs() const override { return renderer_->settings().threads; }
 
   [[nodiscard]] const CameraRenderSettings& settings() const { return settings_; }
   /// The head (camera model and kinematics) this block renders through.

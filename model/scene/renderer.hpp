@@ -158,6 +158,7 @@ class SceneRenderer {
   SceneRenderer(std::shared_ptr<const Scene> scene, RenderSettings settings = {});
 
   [[nodiscard]] const Scene& scene() const { return *scene_; }
+  [[nodiscard]] const RenderSettings& settings() const { return settings_; }
 
   /// Linear-RGB radiance (CV_32FC3, RGB order) of the exposure [t_end - exposure, t_end].
   void render_radiance(const CameraOptics& camera, const PoseAtTime& X_WC, double t_end, double exposure,

@@ -9,11 +9,9 @@
 namespace saccade::model::scene {
 
 /// Runs body(begin, end) over [0, rows) cut into `parts` contiguous ranges of near-equal size
-/// (parts <= 1, or rows < 2 * parts: one call on this thread). Part 0 runs on the calling
-/// thread, the others on a process-wide pool of worker threads (made on first use, parts - 1 of
-/// them at most); the call returns when every part is done. The caller also runs parts that no
-/// worker has taken yet, so it never waits on a busy pool. An exception from a part is
-/// rethrown here after all parts have finished.
+/// (parts <= 1, or rows < 2 * parts: one call on this thread), on model::parallel_for's pool
+/// (model/parallel_for.hpp: part 0 on the calling thread, an exception from a part rethrown
+/// here after all parts have finished).
 void parallel_rows(int rows, int parts, const std::function<void(int begin, int end)>& body);
 
 }  // namespace saccade::model::scene

@@ -184,5 +184,30 @@ TEST(Zhao2011RenderQuality, ClosedLoopSummaryMatchesReference) {
   ::testing::Test::RecordProperty("centroid_rms_px_reference", std::to_string(reference.centroid_error_rms_px));
 }
 
+TEST(Zhao2011RenderThreads, FourCamerasRenderedSideBySideGiveTheSameRun) {
+  // render.threads 2: the four camera blocks of each instant render two at a time
+  // (Block::concurrent_outputs, model/diagram.hpp) and each frame's rows split over two threads;
+  // every logged column of 0.1 s of the back-and-forth run equals the serial run's, bit for bit.
+  Zhao2011Config serial = shipped("back_and_forth.yaml", 0.1, RenderQuality::kFast);
+  serial.render.threads = 1;
+  Zhao2011Config parallel = serial;
+  parallel.render.threads = 2;
+  const Zhao2011Run a = run_zhao2011(serial, true, false, "test");
+  const Zhao2011Run b = run_zhao2011(parallel, true, false, "test");
+  ASSERT_EQ(a.columns, b.columns);
+  ASSERT_EQ(a.t, b.t);
+  ASSERT_GT(a.t.size(), 40u);  // 50 frames at 500 Hz
+  // Equal values, or NaN in both (a column with no measurement yet, e.g. the first frame's).
+  for (const std::string& c : a.columns) {
+    const std::vector<double>& x = a.column(c);
+    const std::vector<double>& y = b.column(c);
+    ASSERT_EQ(x.size(), y.size()) << c;
+    for (size_t k = 0; k < x.size(); ++k) {
+      if (std::isnan(x[k]) && std::isnan(y[k])) continue;
+      EXPECT_EQ(x[k], y[k]) << c << " at sample " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace saccade::systems::zhao2011
