@@ -234,10 +234,11 @@ void SafetySupervisor::latch(std::string_view message) noexcept {
 bool SafetySupervisor::stalled(Bound& b, double t) noexcept {
   if (!config_.stall.enabled()) return false;
   const double p = (*b.position)[b.element];
-  const bool commanded = b.history && (config_.command_kind == CommandKind::kVelocity
-                                           ? std::abs(b.last_output) >= config_.stall.min_rate
-                                           : std::abs(b.last_output - p) >= config_.stall.tolerance());
-  return b.stall.update(config_.stall, t, p, commanded);
+  // The direction the axis is commanded to move in (stall_rule.hpp), 0 where it is not.
+  const double move = config_.command_kind == CommandKind::kVelocity ? b.last_output : b.last_output - p;
+  const double least = config_.command_kind == CommandKind::kVelocity ? config_.stall.min_rate : config_.stall.tolerance();
+  const int direction = !b.history || !(std::abs(move) >= least) ? 0 : (move > 0.0 ? 1 : -1);
+  return b.stall.update(config_.stall, t, p, direction);
 }
 
 void SafetySupervisor::on_skipped_periods() noexcept {

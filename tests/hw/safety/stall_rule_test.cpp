@@ -22,35 +22,50 @@ TEST(StallRule, ToleranceIsHalfTheLeastDistanceCommanded) { EXPECT_DOUBLE_EQ(kPa
 TEST(StallRule, StillAxisCommandedThroughTheWholeWindowStalls) {
   StallRule r;
   // k = 0 starts the window at t = 0; commanded from then on, the axis never moves.
-  for (int k = 0; k < 10; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.3, true)) << k;
-  EXPECT_TRUE(r.update(kParams, 0.10, 0.3, true));  // 0.10 - 0 >= t_stall
+  for (int k = 0; k < 10; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.3, 1)) << k;
+  EXPECT_TRUE(r.update(kParams, 0.10, 0.3, 1));  // 0.10 - 0 >= t_stall
 }
 
 TEST(StallRule, MovingAxisNeverStalls) {
   StallRule r;
   // 0.05 rad/s exactly: 0.5 mrad a cycle, 2.5 mrad after 5 cycles: the window restarts then.
-  for (int k = 0; k < 100; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0005 * k, true)) << k;
+  for (int k = 0; k < 100; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0005 * k, 1)) << k;
 }
 
 TEST(StallRule, ACycleNotCommandedRestartsTheWindow) {
   StallRule r;
-  for (int k = 0; k < 9; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0, true));
-  EXPECT_FALSE(r.update(kParams, 0.09, 0.0, false));  // window restarts at 0.09
-  for (int k = 10; k < 19; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0, true)) << k;
-  EXPECT_TRUE(r.update(kParams, 0.19, 0.0, true));
+  for (int k = 0; k < 9; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0, 1));
+  EXPECT_FALSE(r.update(kParams, 0.09, 0.0, 0));  // window restarts at 0.09
+  for (int k = 10; k < 19; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0, 1)) << k;
+  EXPECT_TRUE(r.update(kParams, 0.19, 0.0, 1));
+}
+
+TEST(StallRule, ACommandThatChangesSignRestartsTheWindow) {
+  // A velocity loop chattering (+, -, +, ...) moves a healthy axis back and forth within s_tol:
+  // every sign change restarts the window, so it never stalls; the same still axis commanded
+  // one way throughout stalls after t_stall (the first test).
+  StallRule r;
+  for (int k = 0; k < 100; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.001 * (k % 2), k % 2 == 0 ? 1 : -1)) << k;
+  // Two cycles one way, then the other way for the whole window: the window starts at the
+  // sign change (t = 1.02) and the stall is at 1.02 + t_stall.
+  StallRule s;
+  EXPECT_FALSE(s.update(kParams, 1.00, 0.0, 1));
+  EXPECT_FALSE(s.update(kParams, 1.01, 0.0, 1));
+  for (int k = 2; k < 12; ++k) EXPECT_FALSE(s.update(kParams, 1.0 + 0.01 * k, 0.0, -1)) << k;
+  EXPECT_TRUE(s.update(kParams, 1.12, 0.0, -1));
 }
 
 TEST(StallRule, SlowCreepBelowTheToleranceStillStalls) {
   StallRule r;
   // 0.2 mrad a cycle: 2.0 mrad after 10 cycles < 2.5 mrad.
-  for (int k = 0; k < 10; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0002 * k, true)) << k;
-  EXPECT_TRUE(r.update(kParams, 0.10, 0.0020, true));
+  for (int k = 0; k < 10; ++k) EXPECT_FALSE(r.update(kParams, 0.01 * k, 0.0002 * k, 1)) << k;
+  EXPECT_TRUE(r.update(kParams, 0.10, 0.0020, 1));
   EXPECT_NEAR(r.moved(0.0020), 0.0020, 1e-15);
 }
 
 TEST(StallRule, OffWhenTheTimeIsZero) {
   StallRule r;
-  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(r.update(StallParams{0.0, 0.05}, 0.01 * k, 0.0, true));
+  for (int k = 0; k < 1000; ++k) EXPECT_FALSE(r.update(StallParams{0.0, 0.05}, 0.01 * k, 0.0, 1));
 }
 
 using hw::testing::ProbeDevice;
