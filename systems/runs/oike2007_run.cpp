@@ -498,7 +498,7 @@ class Oike2007Run final : public LoopRun {
     summary.figures["supervisor"] = supervised.supervisor_figures();
     summary.figures["links"] = hw::link_figures(devices);
     if (world) {
-      summary.figures["ground_truth"] = ground_truth_figures(log, seconds);
+      summary.figures["ground_truth"] = ground_truth_figures(log, seconds, result.reason == hw::StopReason::kCompleted);
       const std::string key = fmt::format("method{}", static_cast<int>(method_));
       const nlohmann::json figures = oike::pendulum_figures(system_, ground_truth_run(log));
       for (const char* name : {"table1", "table1_target_lines", "table2", "central_third_fraction"}) {
@@ -542,11 +542,13 @@ class Oike2007Run final : public LoopRun {
   // Against a simulated world, how well the run kept the target (the simulation's measures):
   // the fraction of cycles with the target's true centre inside each image and inside the
   // central third of both (oike::in_image, in_central_third: the simulation's rule), and held_s, the
-  // scene time of the first cycle at which it was outside either image (the run's length if
-  // never).
-  [[nodiscard]] nlohmann::json ground_truth_figures(const OikeCycleLog& log, double seconds) const {
+  // scene time of the first cycle at which it was outside either image (if never, the scene time
+  // the run's cycles covered: a run the supervisor stopped early held it only that long).
+  // kept_in_view: never outside either image in a run that completed its `seconds`.
+  [[nodiscard]] nlohmann::json ground_truth_figures(const OikeCycleLog& log, double seconds, bool completed) const {
     long long in_left = 0, in_right = 0, in_both = 0, central = 0;
-    double held = seconds;
+    const double period = loop_.period;
+    double held = log.rows().empty() ? 0.0 : std::min(seconds, log.rows().back().scene_t + period);
     bool lost = false;
     for (const auto& r : log.rows()) {
       const bool l = oike::in_image(system_, r.truth[0]), rr = oike::in_image(system_, r.truth[1]);
@@ -563,7 +565,7 @@ class Oike2007Run final : public LoopRun {
     return {{"in_view_fraction", {{"left", in_left / n}, {"right", in_right / n}, {"both", in_both / n}}},
             {"central_third_fraction", central / n},
             {"held_s", held},
-            {"kept_in_view", !lost}};
+            {"kept_in_view", !lost && completed}};
   }
 
   static void write_log_csv(const std::filesystem::path& out, const OikeCycleLog& log) {
