@@ -25,6 +25,8 @@ render:
   quality: fast             # reference | fast (docs/renderer.md, "Fast mode"); sub-samples: reference only
   max_subsamples: 8
   subsample_pixels: 2.0
+  threads: 2                # both cameras of an instant side by side, each frame's rows over 2 threads:
+                            # the same run bit for bit for any count (docs/renderer.md, "Threads")
 
 ptu:
   servo_time_constant: 0.03 # s

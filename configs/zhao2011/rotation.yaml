@@ -34,6 +34,8 @@ camera:
 render:
   quality: fast                  # reference | fast (docs/renderer.md, "Fast mode"; fidelity on the tracking window);
                                  # camera.max_subsamples and camera.subsample_pixels apply to reference mode
+  threads: 2                     # the four cameras of an instant two at a time, each frame's rows over 2
+                                 # threads: the same run bit for bit for any count (docs/renderer.md, "Threads")
 vision:
   min_mass: 1
   window_px: 128                 # tracking window around the last centroid (not in the paper; docs/zhao2011.md, section 9)
