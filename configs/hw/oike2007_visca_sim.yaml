@@ -26,6 +26,8 @@ camera_set:
   policy: reuse_last
   max_stale_cycles: 0
   first_frame_timeout_s: 10.0
+  align_s: 0.015                           # wall clock: read 15 ms after the frames' stamps, time
+                                           # to render them (docs/fixed-rate-loop.md, Frame alignment)
 pan_tilt:
   left: "devsim+visca:left?timeout_ms=500"
   right: "devsim+visca:right?timeout_ms=500"
