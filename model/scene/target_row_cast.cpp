@@ -44,10 +44,14 @@ SACCADE_CAST_AVX2 inline Rgb8 flower_albedo_avx2(__m256 x, __m256 y, __m256 z) {
   const __m256 sin5 = _mm256_mul_ps(s, _mm256_fmadd_ps(s2, _mm256_fmsub_ps(k16, s2, k20), k5));
   // sin y and cos y by Horner in y^2 (terms to y^11 and y^12).
   const __m256 y2 = _mm256_mul_ps(y, y);
-  __m256 sp = _mm256_set1_ps(-1.0f / 39916800.0f);
-  for (const float k : {1.0f / 362880.0f, -1.0f / 5040.0f, 1.0f / 120.0f, -1.0f / 6.0f, 1.0f}) sp = _mm256_fmadd_ps(sp, y2, _mm256_set1_ps(k));
-  __m256 cp = _mm256_set1_ps(1.0f / 479001600.0f);
-  for (const float k : {-1.0f / 3628800.0f, 1.0f / 40320.0f, -1.0f / 720.0f, 1.0f / 24.0f, -0.5f, 1.0f}) cp = _mm256_fmadd_ps(cp, y2, _mm256_set1_ps(k));
+  __m256 sp = _mm256_set1_ps(-1.0f / 39916800.0f);  // -1 / 11!
+  for (const float k : {1.0f / 362880.0f, -1.0f / 5040.0f, 1.0f / 120.0f, -1.0f / 6.0f, 1.0f}) {
+    sp = _mm256_fmadd_ps(sp, y2, _mm256_set1_ps(k));
+  }
+  __m256 cp = _mm256_set1_ps(1.0f / 479001600.0f);  // 1 / 12!
+  for (const float k : {-1.0f / 3628800.0f, 1.0f / 40320.0f, -1.0f / 720.0f, 1.0f / 24.0f, -0.5f, 1.0f}) {
+    cp = _mm256_fmadd_ps(cp, y2, _mm256_set1_ps(k));
+  }
   const __m256 sin1 = _mm256_mul_ps(sp, y), cos1 = cp;
   const __m256 two = _mm256_set1_ps(2.0f);
   const __m256 sin2 = _mm256_mul_ps(two, _mm256_mul_ps(sin1, cos1)), cos2 = _mm256_fnmadd_ps(two, _mm256_mul_ps(sin1, sin1), one);
@@ -59,7 +63,8 @@ SACCADE_CAST_AVX2 inline Rgb8 flower_albedo_avx2(__m256 x, __m256 y, __m256 z) {
   const __m256 sat = _mm256_fmadd_ps(_mm256_set1_ps(0.3f), fold, _mm256_set1_ps(0.65f));
   const __m256 val = _mm256_fmadd_ps(half, fold, _mm256_set1_ps(0.45f));
   // hsv_to_rgb: the hue wrapped into [0, 360), its sector and the ramp within it.
-  const __m256 wrapped = _mm256_fnmadd_ps(_mm256_set1_ps(360.0f), _mm256_floor_ps(_mm256_mul_ps(hue, _mm256_set1_ps(1.0f / 360.0f))), hue);
+  const __m256 turns = _mm256_floor_ps(_mm256_mul_ps(hue, _mm256_set1_ps(1.0f / 360.0f)));
+  const __m256 wrapped = _mm256_fnmadd_ps(_mm256_set1_ps(360.0f), turns, hue);
   const __m256 h = _mm256_mul_ps(wrapped, _mm256_set1_ps(1.0f / 60.0f));
   const __m256 sector = _mm256_min_ps(_mm256_floor_ps(h), k5);
   const __m256 chroma = _mm256_mul_ps(val, sat);
