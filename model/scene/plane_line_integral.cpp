@@ -210,10 +210,23 @@ SACCADE_AVX2 inline __m256 lerp_gather_avx2(const float* base, __m256i idx, __m2
   return _mm256_fmadd_ps(f, _mm256_sub_ps(hi, lo), lo);
 }
 
-// Table<4>::segment_mean of one pixel's segment, times the shade, each piece's eight RGBA
-// entries as four 32-byte loads (the same arithmetic up to rounding: the pieces' common
-// 1 / (2 half) is applied once). The RGBA row's pixels whose segment crosses texture rows
-// (the pendulum's tilts: up to 40 % of an Oike frame in scalar code before).
+// Table<4>::row_mean of one piece before its 1 / (2 half): the prefix-sum entries at the piece's
+// ends a and b (entry and successor, one 32-byte load each) in padded rows j and j + 1 (ra, rb
+// in row j; the next row `stride` floats on), lerped by fa, fb, the rows by wy.
+SACCADE_AVX2 inline __m128 rgba_piece_avx2(const float* ra, const float* rb, std::int32_t stride, float fa, float fb,
+                                           float wy) {
+  const __m128 fa1 = _mm_set1_ps(fa), fb1 = _mm_set1_ps(fb);
+  const __m256 pa0 = _mm256_loadu_ps(ra), pb0 = _mm256_loadu_ps(rb);
+  const __m256 pa1 = _mm256_loadu_ps(ra + stride), pb1 = _mm256_loadu_ps(rb + stride);
+  const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
+  const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
+  return _mm_fmadd_ps(_mm_set1_ps(wy), _mm_sub_ps(d1, d0), d0);
+}
+
+// Table<4>::segment_mean of one pixel's segment, times the shade, each piece by rgba_piece_avx2
+// (the same arithmetic up to rounding: the pieces' common 1 / (2 half) is applied once). The
+// RGBA row's pixels whose segment crosses texture rows (the pendulum's tilts: 43 % of a
+// wall-clock Oike run's CPU in scalar code before).
 SACCADE_AVX2 inline __m128 segment_mean_rgba_avx2(const PlaneRow& q, float u0, float v0, float u1, float v1) {
   const float du = u1 - u0, dv = v1 - v0;
   const int pieces = std::min(kMaxPieces, 1 + static_cast<int>(std::abs(dv) / q.max_piece_rows));
@@ -228,13 +241,9 @@ SACCADE_AVX2 inline __m128 segment_mean_rgba_avx2(const PlaneRow& q, float u0, f
     const float y = std::clamp(vc + 1.0f, 0.0f, rows1);
     const int ia = std::min(static_cast<int>(a), q.last_i), ib = std::min(static_cast<int>(b), q.last_i);
     const int j = std::min(static_cast<int>(y), q.last_j);
-    const __m128 fa = _mm_set1_ps(a - static_cast<float>(ia)), fb = _mm_set1_ps(b - static_cast<float>(ib));
     const float* r0 = q.base + static_cast<std::ptrdiff_t>(j) * q.stride;
-    const __m256 pa0 = _mm256_loadu_ps(r0 + 4 * ia), pb0 = _mm256_loadu_ps(r0 + 4 * ib);
-    const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride + 4 * ia), pb1 = _mm256_loadu_ps(r0 + q.stride + 4 * ib);
-    const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb), lerp_pair_avx2(pa0, fa));
-    const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb), lerp_pair_avx2(pa1, fa));
-    sum = _mm_add_ps(sum, _mm_fmadd_ps(_mm_set1_ps(y - static_cast<float>(j)), _mm_sub_ps(d1, d0), d0));
+    sum = _mm_add_ps(sum, rgba_piece_avx2(r0 + 4 * ia, r0 + 4 * ib, q.stride, a - static_cast<float>(ia),
+                                          b - static_cast<float>(ib), y - static_cast<float>(j)));
   }
   return _mm_mul_ps(sum, _mm_set1_ps(0.5f * q.shade / (half * pieces_f)));
 }
@@ -311,14 +320,8 @@ SACCADE_AVX2 void plane_row_avx2(const PlaneRow& q, float* out) {
         const bool last = c + l == q.width - 1;
         __m128 m;
         if (one_l[l] != 0.0f) {
-          const float* r0 = q.base + ga[l];
-          const float* s0 = q.base + gb[l];
-          const __m128 fa1 = _mm_set1_ps(fa_l[l]), fb1 = _mm_set1_ps(fb_l[l]);
-          const __m256 pa0 = _mm256_loadu_ps(r0), pb0 = _mm256_loadu_ps(s0);
-          const __m256 pa1 = _mm256_loadu_ps(r0 + q.stride), pb1 = _mm256_loadu_ps(s0 + q.stride);
-          const __m128 d0 = _mm_sub_ps(lerp_pair_avx2(pb0, fb1), lerp_pair_avx2(pa0, fa1));
-          const __m128 d1 = _mm_sub_ps(lerp_pair_avx2(pb1, fb1), lerp_pair_avx2(pa1, fa1));
-          m = _mm_mul_ps(_mm_fmadd_ps(_mm_set1_ps(wy_l[l]), _mm_sub_ps(d1, d0), d0), _mm_set1_ps(scale_l[l]));
+          m = _mm_mul_ps(rgba_piece_avx2(q.base + ga[l], q.base + gb[l], q.stride, fa_l[l], fb_l[l], wy_l[l]),
+                         _mm_set1_ps(scale_l[l]));
         } else if ((general_bits >> l) & 1) {
           m = segment_mean_rgba_avx2(q, u0_l[l], v0_l[l], u1_l[l], v1_l[l]);
         } else {
